@@ -1,0 +1,5 @@
+# Benchmark programs: they print figures and are never run as timed tests.
+add_executable(bench_case_loader case_loader.cpp)
+target_link_libraries(bench_case_loader PRIVATE freeflight::config yaml-cpp benchmark::benchmark)
+target_compile_definitions(bench_case_loader PRIVATE FREEFLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_case_loader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

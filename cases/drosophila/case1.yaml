@@ -1,0 +1,116 @@
+# Fruit fly (Drosophila melanogaster) hovering, free flight Case 1 of the paper (Maeda, Gao,
+# Nishihashi & Liu): the kinematic parameters of the tethered phase are kept for all 12 cycles, so the
+# released flier drifts (the paper: about 0.5 c_m in x and z by t/T = 10).
+#
+# The paper's workflow: run tethered.yaml (cycles 1-5), then restart this case from its t/T = 5
+# snapshot so Case 1 and Case 2 start from the same flow:
+#   freeflight cases/drosophila/tethered.yaml
+#   freeflight cases/drosophila/case1.yaml --restart output/drosophila_tethered/<t/T = 5 snapshot>
+# Run from scratch, the case does both phases itself. The grid, flier and kinematics base set are
+# those of tethered.yaml (a restart refuses a different grid).
+#
+# Values are the paper's Tables 1-3 (../shared/reference/drosophila.yaml). SI units except the grid,
+# whose lengths are in mean chords c_m. Every key is documented in docs/case-reference.md.
+
+case:
+  name: drosophila_case1
+  type: flier
+  description: Drosophila hover, free flight Case 1 (Table 3), released at t/T = 5
+
+fluid:                          # air
+  density: 1.225                # kg/m^3
+  kinematic_viscosity: 1.5e-5   # m^2/s
+
+flier:                          # paper Table 2 (c_m, R, f, M from Hedrick et al. 2009)
+  mean_chord: 0.80e-3           # m, the reference length
+  wing_length: 2.39e-3          # m, R in u_ref = 2 Phi R f
+  mass: 0.96e-6                 # kg, whole flier
+  inertia: [7.08e-14, 1.12e-12, 1.10e-12]   # kg m^2, about x' (roll), y' (pitch), z' (yaw)
+  gravity: 9.80665              # m/s^2
+  # Right hinge relative to the CM in body axes (x' forward, y' left, z' up): FLUSI's Maeda comparison
+  # (-0.07, -0.215, 0.115) wing lengths of 2.47 mm. Not confirmed as Maeda's own values.
+  hinge: [-1.729e-4, -5.3105e-4, 2.8405e-4]  # m
+
+kinematics:
+  frequency: 218.0              # Hz
+  waveform: fourier
+  fourier:                      # Maeda's hover set (digitised from Fry et al. 2005), radians
+    positional: {a: [0.22700, 1.24020, 0.03610, -0.00360], b: [0.0, 0.08880, -0.07000, 0.01250]}
+    elevation:  {a: [0.16125, 0.06750, 0.14500, 0.00540], b: [0.0, 0.03670, 0.06840, -0.03390]}
+    feathering: {a: [-0.00864, -0.04890, -0.02056, 0.19649], b: [0.0, -1.17586, -0.01216, -0.17590]}
+  phase_shift_cycles: 0.1       # each cycle begins at the end of the upstroke
+  blend_cycles: 0.05            # tanh blending time between cycles, in periods
+  schedule:                     # paper Table 3, degrees: Case 1 keeps the tethered parameters
+    - {cycles: [1, 12], amplitude: 132.5, mean_positional: 8.0, aspa: 50.0}
+
+time:
+  steps_per_cycle: 400
+
+dynamics:
+  aerodynamics: cfd
+  substeps: 10                  # RK4 sub-steps per flow step
+  initial:
+    position: [0.0, 0.0, 0.0]   # m: the global origin, 40 c_m above the background's lower face
+    pitch_deg: 50.0             # body angle: with ASPA 50 deg this makes the stroke plane horizontal
+
+phases:                         # tethered until t/T = 5, then released (the paper's workflow)
+  - {name: tethered, mode: tethered, until_cycle: 5}
+  - {name: free, mode: free, until_cycle: 12}
+
+grid:                           # paper Table 1; lengths in c_m
+  blocks:
+    - name: background
+      generator: cartesian
+      dims: [61, 69, 53]
+      cartesian:                # a cube of side 60 c_m, origin centred in x, y and 40 c_m above the bottom
+        extent_min: [-30.0, -30.0, -40.0]
+        extent_max: [30.0, 30.0, 20.0]
+        uniform_min: [-4.0, -5.0, -4.0]   # the flier's blocks stay inside this uniform core
+        uniform_max: [4.0, 5.0, 4.0]
+        max_stretch_ratio: 1.2
+      boundaries:               # zero-gradient velocity at the outer boundary (paper)
+        imin: {type: farfield}
+        imax: {type: farfield}
+        jmin: {type: farfield}
+        jmax: {type: farfield}
+        kmin: {type: farfield}
+        kmax: {type: farfield}
+    - name: body
+      generator: body
+      dims: [33, 33, 9]
+      attached_to: body
+      body: {shape: maeda, outer_distance: 1.0, wall_spacing: 0.01}
+      boundaries:
+        imin: {type: periodic}
+        imax: {type: periodic}
+        jmin: {type: overset}
+        jmax: {type: overset}
+        kmin: {type: wall}
+        kmax: {type: overset}
+    - name: right_wing
+      generator: wing
+      dims: [33, 35, 13]
+      attached_to: right_wing
+      wing: {side: right, thickness: 0.02, outer_distance: 1.0, wall_spacing: 0.005}
+      boundaries:
+        imin: {type: periodic}
+        imax: {type: periodic}
+        jmin: {type: overset}
+        jmax: {type: overset}
+        kmin: {type: wall}
+        kmax: {type: overset}
+    - name: left_wing
+      generator: wing
+      dims: [33, 35, 13]
+      attached_to: left_wing
+      wing: {side: left, thickness: 0.02, outer_distance: 1.0, wall_spacing: 0.005}
+      boundaries:
+        imin: {type: periodic}
+        imax: {type: periodic}
+        jmin: {type: overset}
+        jmax: {type: overset}
+        kmin: {type: wall}
+        kmax: {type: overset}
+
+output:
+  snapshots: {every_cycles: 1, keep: 3}

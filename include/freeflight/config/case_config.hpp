@@ -1,0 +1,561 @@
+// The case file as plain structs. Each struct lists its keys once, in `fields(v)`:
+//   v(key, member, unit, rule, meaning)
+// and that single list drives the strict reader, the resolved-case writer and docs/case-reference.md.
+// Defaults are the member initialisers. Units are SI for flier and rigid-body cases; flow-validation
+// cases are written non-dimensionally (unit reference length, velocity and density, nu = 1/Re).
+// Grid lengths are in reference lengths (the mean chord c_m for a flier).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "freeflight/config/schema.hpp"
+
+namespace freeflight::config {
+
+using Vec3 = std::array<double, 3>;
+using Mat3 = std::array<std::array<double, 3>, 3>;
+
+/// `case`: what is simulated.
+struct CaseSection {
+  std::string name = "case";
+  std::string type;
+  std::string description;
+
+  template <class V>
+  void fields(V& v) {
+    v("name", name, "", Rule::name(), "Name of the run; the default output folder is output/NAME.");
+    v("type", type, "", Rule::one_of({"flier", "rigid_body", "flow"}).must(),
+      "What is simulated: `flier` (body + wings in a fluid, the paper's cases), `rigid_body` (the "
+      "6-DOF body alone, no fluid), `flow` (a flow-solver validation case on given blocks).");
+    v("description", description, "", Rule::any(), "Free text, copied into outputs.");
+  }
+};
+
+/// `fluid`: the medium.
+struct FluidConfig {
+  double density = 1.225;
+  double kinematic_viscosity = 1.5e-5;
+  std::optional<double> reynolds;
+
+  template <class V>
+  void fields(V& v) {
+    v("density", density, "kg/m^3", Rule::positive(), "Fluid density rho (flier cases).");
+    v("kinematic_viscosity", kinematic_viscosity, "m^2/s", Rule::positive(),
+      "Kinematic viscosity nu (flier cases).");
+    v("reynolds", reynolds, "", Rule::positive(),
+      "Reynolds number of a non-dimensional `flow` case (required there). Flier cases derive Re = "
+      "c_m u_ref / nu and must leave this unset.");
+  }
+};
+
+/// `time`: physical time stepping and the run length.
+struct TimeConfig {
+  std::string mode = "unsteady";
+  std::optional<double> dt;
+  std::optional<std::int64_t> steps_per_cycle;
+  double start = 0.0;
+  std::optional<double> end;
+  std::optional<std::int64_t> steps;
+
+  template <class V>
+  void fields(V& v) {
+    v("mode", mode, "", Rule::one_of({"unsteady", "steady"}),
+      "`unsteady`: dual time stepping in physical time; `steady`: pseudo-time iterations only (flow cases).");
+    v("dt", dt, "s", Rule::positive(),
+      "Physical time step (non-dimensional in flow cases). Flier cases give either this or steps_per_cycle.");
+    v("steps_per_cycle", steps_per_cycle, "", Rule::at_least(1),
+      "Flier cases: time steps per wingbeat cycle, dt = 1 / (f * steps_per_cycle).");
+    v("start", start, "s", Rule::nonnegative(), "Physical time at the first step.");
+    v("end", end, "s", Rule::positive(),
+      "Physical time at which the run ends (rigid_body and flow cases; fliers end with their last phase).");
+    v("steps", steps, "", Rule::at_least(1),
+      "Run length in time steps; when given it overrides `end` and the phases' length.");
+  }
+};
+
+/// `flow`: the pseudo-compressibility solver's numerical parameters.
+struct FlowConfig {
+  double beta = 10.0;
+  double cfl_tau = 50.0;
+  std::int64_t max_subiterations = 50;
+  double residual_drop = 1.0e-3;
+  double divergence_tolerance = 1.0e-4;
+  double muscl_kappa = 1.0 / 3.0;
+  std::string limiter = "none";
+  std::string wall_pressure = "acceleration";
+  std::int64_t steady_max_iterations = 20000;
+  double steady_tolerance = 1.0e-8;
+  Vec3 initial_velocity{0.0, 0.0, 0.0};
+  double initial_pressure = 0.0;
+
+  template <class V>
+  void fields(V& v) {
+    v("beta", beta, "", Rule::positive(),
+      "Artificial-compressibility parameter beta (non-dimensional, with u_ref^2).");
+    v("cfl_tau", cfl_tau, "", Rule::positive(), "CFL number of the local pseudo-time step.");
+    v("max_subiterations", max_subiterations, "", Rule::at_least(1),
+      "Most pseudo-time sub-iterations per physical step.");
+    v("residual_drop", residual_drop, "", Rule::open(0.0, 1.0),
+      "Sub-iterations stop when the residual L2 norm has fallen by this factor ...");
+    v("divergence_tolerance", divergence_tolerance, "", Rule::positive(),
+      "... and max |div u| (non-dimensional) is below this.");
+    v("muscl_kappa", muscl_kappa, "", Rule::range(-1.0, 1.0),
+      "MUSCL parameter kappa of the convective reconstruction (1/3: third-order upwind-biased).");
+    v("limiter", limiter, "", Rule::one_of({"none", "minmod", "van_albada"}), "Slope limiter of MUSCL.");
+    v("wall_pressure", wall_pressure, "", Rule::one_of({"acceleration", "zero_gradient"}),
+      "Wall pressure condition: dp/dn = -a_wall . n (`acceleration`) or dp/dn = 0.");
+    v("steady_max_iterations", steady_max_iterations, "", Rule::at_least(1),
+      "Steady mode: most pseudo-time iterations.");
+    v("steady_tolerance", steady_tolerance, "", Rule::positive(),
+      "Steady mode: stop when the residual L2 norm, relative to its first value, is below this.");
+    v("initial_velocity", initial_velocity, "u_ref", Rule::any(), "Initial velocity everywhere (global axes).");
+    v("initial_pressure", initial_pressure, "rho u_ref^2", Rule::any(), "Initial pressure everywhere.");
+  }
+};
+
+/// One face of a block: its boundary condition.
+struct BoundaryConfig {
+  std::string type = "farfield";
+  Vec3 velocity{0.0, 0.0, 0.0};
+  double pressure = 0.0;
+  double angular_frequency = 0.0;
+
+  template <class V>
+  void fields(V& v) {
+    v("type", type, "", Rule::one_of({"wall", "farfield", "inlet", "outlet", "slip", "symmetry", "periodic", "overset"}),
+      "Boundary condition of the face.");
+    v("velocity", velocity, "u_ref", Rule::any(),
+      "Wall: velocity of the wall besides the block's own motion; inlet: inflow velocity.");
+    v("pressure", pressure, "rho u_ref^2", Rule::any(), "Outlet / far-field pressure.");
+    v("angular_frequency", angular_frequency, "1/t_ref", Rule::nonnegative(),
+      "When > 0 the face velocity oscillates as velocity * cos(angular_frequency * t) (Stokes' plate).");
+  }
+};
+
+/// The six faces of a block.
+struct BoundarySet {
+  BoundaryConfig imin, imax, jmin, jmax, kmin, kmax;
+
+  template <class V>
+  void fields(V& v) {
+    v("imin", imin, "", Rule::any(), "Face i = 1.");
+    v("imax", imax, "", Rule::any(), "Face i = ni.");
+    v("jmin", jmin, "", Rule::any(), "Face j = 1.");
+    v("jmax", jmax, "", Rule::any(), "Face j = nj.");
+    v("kmin", kmin, "", Rule::any(), "Face k = 1.");
+    v("kmax", kmax, "", Rule::any(), "Face k = nk.");
+  }
+};
+
+/// Cartesian (background) block generator: uniform core, geometric stretching outside it.
+struct CartesianGenerator {
+  Vec3 extent_min{-1.0, -1.0, -1.0};
+  Vec3 extent_max{1.0, 1.0, 1.0};
+  std::optional<Vec3> uniform_min;
+  std::optional<Vec3> uniform_max;
+  double max_stretch_ratio = 1.2;
+
+  template <class V>
+  void fields(V& v) {
+    v("extent_min", extent_min, "L_ref", Rule::any(), "Lower corner of the block.");
+    v("extent_max", extent_max, "L_ref", Rule::any(), "Upper corner of the block.");
+    v("uniform_min", uniform_min, "L_ref", Rule::any(),
+      "Lower corner of the uniformly spaced core (unset: the whole block is uniform).");
+    v("uniform_max", uniform_max, "L_ref", Rule::any(), "Upper corner of the uniformly spaced core.");
+    v("max_stretch_ratio", max_stretch_ratio, "", Rule::range(1.0, 2.0),
+      "Largest ratio of neighbouring spacings outside the core.");
+  }
+};
+
+/// Sphere O-grid generator (validation case).
+struct SphereGenerator {
+  double radius = 0.5;
+  double outer_radius = 10.0;
+  double wall_spacing = 0.01;
+
+  template <class V>
+  void fields(V& v) {
+    v("radius", radius, "L_ref", Rule::positive(), "Sphere radius.");
+    v("outer_radius", outer_radius, "L_ref", Rule::positive(), "Radius of the block's outer face.");
+    v("wall_spacing", wall_spacing, "L_ref", Rule::positive(), "First wall-normal spacing.");
+  }
+};
+
+/// Body-fitted block around the flier's body.
+struct BodyGenerator {
+  std::string shape = "maeda";
+  double outer_distance = 1.0;
+  double wall_spacing = 0.01;
+
+  template <class V>
+  void fields(V& v) {
+    v("shape", shape, "", Rule::one_of({"maeda", "ellipsoid"}),
+      "Body surface: Maeda's fruit-fly body (reference/drosophila.yaml) or an ellipsoid of the same length and girth.");
+    v("outer_distance", outer_distance, "L_ref", Rule::positive(), "Distance of the outer face from the surface.");
+    v("wall_spacing", wall_spacing, "L_ref", Rule::positive(), "First wall-normal spacing.");
+  }
+};
+
+/// Body-fitted block around one wing.
+struct WingGenerator {
+  std::string side = "right";
+  double thickness = 0.02;
+  double outer_distance = 1.0;
+  double wall_spacing = 0.005;
+
+  template <class V>
+  void fields(V& v) {
+    v("side", side, "", Rule::one_of({"right", "left"}), "Which wing.");
+    v("thickness", thickness, "L_w", Rule::positive(), "Wing thickness, in wing lengths (rounded edges).");
+    v("outer_distance", outer_distance, "L_ref", Rule::positive(), "Distance of the outer face from the surface.");
+    v("wall_spacing", wall_spacing, "L_ref", Rule::positive(), "First wall-normal spacing.");
+  }
+};
+
+/// A block read from a multi-block Plot3D file.
+struct Plot3dGenerator {
+  std::string file;
+  std::string format = "binary";
+  std::int64_t block = 0;
+
+  template <class V>
+  void fields(V& v) {
+    v("file", file, "", Rule::any().must(), "Path of the Plot3D grid file (relative to the case file).");
+    v("format", format, "", Rule::one_of({"binary", "ascii"}), "Plot3D flavour: whole, multi-block.");
+    v("block", block, "", Rule::nonnegative(), "Index of the block in the file (0-based).");
+  }
+};
+
+/// One structured block of the grid system.
+struct BlockConfig {
+  std::string name;
+  std::string generator;
+  std::optional<std::array<std::int64_t, 3>> dims;
+  std::string attached_to = "none";
+  std::optional<CartesianGenerator> cartesian;
+  std::optional<SphereGenerator> sphere;
+  std::optional<BodyGenerator> body;
+  std::optional<WingGenerator> wing;
+  std::optional<Plot3dGenerator> plot3d;
+  BoundarySet boundaries;
+
+  template <class V>
+  void fields(V& v) {
+    v("name", name, "", Rule::name().must(), "Block name (unique).");
+    v("generator", generator, "", Rule::one_of({"cartesian", "sphere", "body", "wing", "plot3d"}).must(),
+      "How the block is made; the section of the same name holds its parameters.");
+    v("dims", dims, "", Rule::at_least(2).sizes(3, 3),
+      "Points in i, j, k (required except for plot3d, where the file gives them).");
+    v("attached_to", attached_to, "", Rule::one_of({"none", "body", "right_wing", "left_wing"}),
+      "Rigid frame the block moves with (`none`: fixed in the global frame).");
+    v("cartesian", cartesian, "", Rule::any(), "Parameters of the `cartesian` generator.");
+    v("sphere", sphere, "", Rule::any(), "Parameters of the `sphere` generator.");
+    v("body", body, "", Rule::any(), "Parameters of the `body` generator.");
+    v("wing", wing, "", Rule::any(), "Parameters of the `wing` generator.");
+    v("plot3d", plot3d, "", Rule::any(), "Parameters of the `plot3d` generator.");
+    v("boundaries", boundaries, "", Rule::any(), "Boundary condition of each face.");
+  }
+};
+
+/// `grid`: the blocks.
+struct GridConfig {
+  std::int64_t ghost_layers = 2;
+  std::vector<BlockConfig> blocks;
+
+  template <class V>
+  void fields(V& v) {
+    v("ghost_layers", ghost_layers, "", Rule::range(2, 4),
+      "Ghost (and overset fringe) layers around every block; the third-order stencil needs 2.");
+    v("blocks", blocks, "", Rule::any().sizes(1, 64).must(), "The structured blocks, background first.");
+  }
+};
+
+/// `flier`: the insect's mass properties and wing geometry (SI).
+struct FlierConfig {
+  std::optional<double> mean_chord;
+  std::optional<double> wing_length;
+  double mass = 0.0;
+  Vec3 inertia{0.0, 0.0, 0.0};
+  std::optional<Mat3> inertia_tensor;
+  double gravity = 9.80665;
+  std::optional<double> body_mass;
+  std::optional<double> wing_mass;
+  bool body_oscillation = true;
+  Vec3 hinge{0.0, 0.0, 0.0};
+
+  template <class V>
+  void fields(V& v) {
+    v("mean_chord", mean_chord, "m", Rule::positive(), "Mean chord c_m: the reference length (required for fliers).");
+    v("wing_length", wing_length, "m", Rule::positive(),
+      "Wing length R, root to tip, in u_ref = 2 Phi R f (required for fliers).");
+    v("mass", mass, "kg", Rule::positive().must(), "Total mass M of the flier (body + wings).");
+    v("inertia", inertia, "kg m^2", Rule::positive().must(),
+      "Cycle-averaged principal moments of inertia about the CM: [J_x', J_y', J_z'] (roll, pitch, yaw).");
+    v("inertia_tensor", inertia_tensor, "kg m^2", Rule::any(),
+      "Full symmetric inertia tensor in body axes (replaces `inertia`; must be positive definite).");
+    v("gravity", gravity, "m/s^2", Rule::nonnegative(), "Gravitational acceleration, along -z global.");
+    v("body_mass", body_mass, "kg", Rule::positive(),
+      "Body mass m_b for the body oscillation (unset: from uniform density over body and wing solids).");
+    v("wing_mass", wing_mass, "kg", Rule::positive(), "Mass m_w of one wing (unset: as body_mass).");
+    v("body_oscillation", body_oscillation, "", Rule::any(),
+      "Simplified body oscillation: the body is offset by -(m_w/m_b) * (wing CM offset) in x'z'.");
+    v("hinge", hinge, "m", Rule::any(),
+      "Right-wing hinge relative to the flier CM in body axes (x' forward, y' left, z' up: the right wing has "
+      "y' < 0); the left hinge mirrors it about the x'z' plane.");
+  }
+};
+
+/// One Fourier series of a wing angle, in radians, in the wingbeat phase t/T:
+/// angle = a0 + sum_n (a_n cos 2 pi n t/T + b_n sin 2 pi n t/T).
+struct FourierSeries {
+  std::vector<double> a;
+  std::vector<double> b;
+
+  template <class V>
+  void fields(V& v) {
+    v("a", a, "rad", Rule::any().sizes(1, 64).must(), "Cosine coefficients a_0 .. a_N.");
+    v("b", b, "rad", Rule::any().sizes(1, 64).must(), "Sine coefficients b_0 .. b_N (b_0 must be 0).");
+  }
+};
+
+/// Base wing-angle waveforms as Fourier series (default: Maeda's fruit-fly hover set).
+struct FourierKinematics {
+  FourierSeries positional{{0.22700, 1.24020, 0.03610, -0.00360}, {0.0, 0.08880, -0.07000, 0.01250}};
+  FourierSeries elevation{{0.16125, 0.06750, 0.14500, 0.00540}, {0.0, 0.03670, 0.06840, -0.03390}};
+  FourierSeries feathering{{-0.00864, -0.04890, -0.02056, 0.19649}, {0.0, -1.17586, -0.01216, -0.17590}};
+
+  template <class V>
+  void fields(V& v) {
+    v("positional", positional, "rad", Rule::any(), "Positional (sweep) angle in the stroke plane.");
+    v("elevation", elevation, "rad", Rule::any(), "Elevation angle out of the stroke plane.");
+    v("feathering", feathering, "rad", Rule::any(), "Feathering angle about the wing's span axis.");
+  }
+};
+
+/// Berman & Wang (2007) parametric waveforms (defaults: the least-squares fit to Maeda's set).
+struct BermanWangKinematics {
+  double phi_m = 71.2, phi_k = 0.01, phi_0 = 13.0, phi_phase = 85.9;
+  double theta_m = 9.2;
+  std::int64_t theta_n = 2;
+  double theta_phase = -25.3, theta_0 = 9.2;
+  double eta_m = 58.9, eta_c = 1.79, eta_phase = -1.6, eta_0 = -0.5;
+
+  template <class V>
+  void fields(V& v) {
+    v("phi_m", phi_m, "deg", Rule::nonnegative(), "Positional half-amplitude.");
+    v("phi_k", phi_k, "", Rule::range(1e-6, 0.999999), "Positional shape K (0: sinusoid, 1: triangle).");
+    v("phi_0", phi_0, "deg", Rule::any(), "Positional mean.");
+    v("phi_phase", phi_phase, "deg", Rule::any(), "Positional phase.");
+    v("theta_m", theta_m, "deg", Rule::nonnegative(), "Elevation amplitude.");
+    v("theta_n", theta_n, "", Rule::range(1, 2), "Elevation harmonic N (1: oval, 2: figure-8).");
+    v("theta_phase", theta_phase, "deg", Rule::any(), "Elevation phase.");
+    v("theta_0", theta_0, "deg", Rule::any(), "Elevation mean.");
+    v("eta_m", eta_m, "deg", Rule::nonnegative(), "Feathering amplitude.");
+    v("eta_c", eta_c, "", Rule::positive(), "Feathering shape C_eta (0: sinusoid, large: square wave).");
+    v("eta_phase", eta_phase, "deg", Rule::any(), "Feathering phase.");
+    v("eta_0", eta_0, "deg", Rule::any(), "Feathering mean.");
+  }
+};
+
+/// One row of the per-cycle kinematic schedule (the paper's Table 3), angles in degrees.
+struct ScheduleEntry {
+  std::array<std::int64_t, 2> cycles{1, 1};
+  double amplitude = 0.0;
+  double mean_positional = 0.0;
+  double aspa = 0.0;
+
+  template <class V>
+  void fields(V& v) {
+    v("cycles", cycles, "", Rule::at_least(1).must(), "First and last wingbeat cycle of this row, 1-based, inclusive.");
+    v("amplitude", amplitude, "deg", Rule::open(0.0, 360.0).must(), "Wingbeat amplitude Phi (peak to peak).");
+    v("mean_positional", mean_positional, "deg", Rule::range(-180.0, 180.0).must(), "Mean positional angle.");
+    v("aspa", aspa, "deg", Rule::range(-180.0, 180.0).must(),
+      "Anatomical stroke plane angle: the stroke plane's angle relative to the body.");
+  }
+};
+
+/// `kinematics`: wing motion.
+struct KinematicsConfig {
+  double frequency = 0.0;
+  std::string waveform = "fourier";
+  FourierKinematics fourier;
+  std::optional<BermanWangKinematics> berman_wang;
+  double phase_shift_cycles = 0.1;
+  double blend_cycles = 0.05;
+  std::vector<ScheduleEntry> schedule;
+
+  template <class V>
+  void fields(V& v) {
+    v("frequency", frequency, "Hz", Rule::positive().must(), "Wingbeat frequency f.");
+    v("waveform", waveform, "", Rule::one_of({"fourier", "berman_wang"}), "Base waveform family.");
+    v("fourier", fourier, "", Rule::any(), "Base waveforms of the `fourier` family.");
+    v("berman_wang", berman_wang, "", Rule::any(), "Parameters of the `berman_wang` family.");
+    v("phase_shift_cycles", phase_shift_cycles, "T", Rule::half_open(0.0, 1.0),
+      "Phase shift of the base waveform, so each cycle starts at the end of the upstroke (paper: 0.1).");
+    v("blend_cycles", blend_cycles, "T", Rule::positive(),
+      "Time constant tau_s of the tanh blend between the parameters of consecutive cycles.");
+    v("schedule", schedule, "", Rule::any().sizes(1, 100000).must(),
+      "Per-cycle amplitude, mean positional angle and ASPA; rows cover cycles 1.. without gaps.");
+  }
+};
+
+/// `dynamics.initial`: the rigid body's state at the start (global frame unless stated).
+struct InitialState {
+  Vec3 position{0.0, 0.0, 0.0};
+  Vec3 velocity{0.0, 0.0, 0.0};
+  double yaw_deg = 0.0, pitch_deg = 0.0, roll_deg = 0.0;
+  Vec3 angular_velocity{0.0, 0.0, 0.0};
+
+  template <class V>
+  void fields(V& v) {
+    v("position", position, "m", Rule::any(), "Centre of mass.");
+    v("velocity", velocity, "m/s", Rule::any(), "Velocity of the centre of mass.");
+    v("yaw_deg", yaw_deg, "deg", Rule::range(-360.0, 360.0), "Yaw (Z-Y-X order: yaw, then pitch, then roll).");
+    v("pitch_deg", pitch_deg, "deg", Rule::range(-90.0, 90.0), "Pitch, nose-up positive.");
+    v("roll_deg", roll_deg, "deg", Rule::range(-360.0, 360.0), "Roll.");
+    v("angular_velocity", angular_velocity, "rad/s", Rule::any(), "Angular velocity in body axes.");
+  }
+};
+
+/// `dynamics`: the 6-DOF rigid body.
+struct DynamicsConfig {
+  std::string aerodynamics = "cfd";
+  Vec3 constant_force{0.0, 0.0, 0.0};
+  Vec3 constant_torque{0.0, 0.0, 0.0};
+  std::int64_t substeps = 10;
+  std::string wrench_interpolation = "hold";
+  std::vector<std::string> frozen;
+  InitialState initial;
+
+  template <class V>
+  void fields(V& v) {
+    v("aerodynamics", aerodynamics, "", Rule::one_of({"cfd", "none", "constant"}),
+      "Source of the aerodynamic wrench: the flow solver, none, or the constant values below.");
+    v("constant_force", constant_force, "N", Rule::any(), "Force for `constant`, global axes.");
+    v("constant_torque", constant_torque, "N m", Rule::any(), "Torque about the CM for `constant`, body axes.");
+    v("substeps", substeps, "", Rule::range(1, 100000), "RK4 sub-steps N per flow step (dt_dyn = dt / N).");
+    v("wrench_interpolation", wrench_interpolation, "", Rule::one_of({"hold", "linear"}),
+      "Wrench over a flow step: held at its last value, or linear between the last two flow levels.");
+    v("frozen", frozen, "", Rule::one_of({"x", "y", "z", "roll", "pitch", "yaw"}).sizes(0, 6),
+      "Degrees of freedom held fixed (e.g. [y, roll, yaw] for longitudinal motion only).");
+    v("initial", initial, "", Rule::any(), "Initial state.");
+  }
+};
+
+/// One phase of a flier run.
+struct PhaseConfig {
+  std::string name;
+  std::string mode = "free";
+  std::int64_t until_cycle = 1;
+
+  template <class V>
+  void fields(V& v) {
+    v("name", name, "", Rule::name().must(), "Phase name (appears in logs and snapshots).");
+    v("mode", mode, "", Rule::one_of({"tethered", "free"}).must(),
+      "`tethered`: the body is held fixed and only the flow is solved; `free`: flow and rigid body coupled.");
+    v("until_cycle", until_cycle, "", Rule::at_least(1).must(), "The phase ends at t/T = until_cycle.");
+  }
+};
+
+/// `output.snapshots`.
+struct SnapshotConfig {
+  std::int64_t every_steps = 0;
+  std::int64_t every_cycles = 0;
+  std::int64_t keep = 3;
+
+  template <class V>
+  void fields(V& v) {
+    v("every_steps", every_steps, "", Rule::nonnegative(), "Write a snapshot every this many steps (0: never).");
+    v("every_cycles", every_cycles, "", Rule::nonnegative(),
+      "Flier cases: write a snapshot at the end of every this many cycles (0: never).");
+    v("keep", keep, "", Rule::at_least(1), "Number of most recent snapshots kept on disk.");
+  }
+};
+
+/// A point probe.
+struct ProbeConfig {
+  std::string name;
+  Vec3 point{0.0, 0.0, 0.0};
+
+  template <class V>
+  void fields(V& v) {
+    v("name", name, "", Rule::name().must(), "Probe name.");
+    v("point", point, "L_ref", Rule::any().must(), "Where p, u, v, w are sampled.");
+  }
+};
+
+/// A line probe.
+struct LineConfig {
+  std::string name;
+  Vec3 start{0.0, 0.0, 0.0};
+  Vec3 end{0.0, 0.0, 0.0};
+  std::int64_t points = 101;
+
+  template <class V>
+  void fields(V& v) {
+    v("name", name, "", Rule::name().must(), "Line name: output/lines/NAME.csv.");
+    v("start", start, "L_ref", Rule::any().must(), "First point.");
+    v("end", end, "L_ref", Rule::any().must(), "Last point.");
+    v("points", points, "", Rule::range(2, 1000000), "Number of sample points.");
+  }
+};
+
+/// `output`: what is written where.
+struct OutputConfig {
+  std::string directory;
+  std::int64_t timeseries_every_steps = 1;
+  double progress_interval_s = 10.0;
+  SnapshotConfig snapshots;
+  std::int64_t sample_every_steps = 0;
+  std::vector<ProbeConfig> probes;
+  std::vector<LineConfig> lines;
+
+  template <class V>
+  void fields(V& v) {
+    v("directory", directory, "", Rule::any(),
+      "Output folder (default output/CASE_NAME; --output overrides it).");
+    v("timeseries_every_steps", timeseries_every_steps, "", Rule::at_least(1),
+      "One row of timeseries.csv every this many steps.");
+    v("progress_interval_s", progress_interval_s, "s", Rule::nonnegative(),
+      "Wall-clock seconds between progress lines (percent done, ETA).");
+    v("snapshots", snapshots, "", Rule::any(), "HDF5 snapshots.");
+    v("sample_every_steps", sample_every_steps, "", Rule::nonnegative(),
+      "Sample probes and lines every this many steps (0: only at the end).");
+    v("probes", probes, "", Rule::any(), "Point probes: output/probes.csv.");
+    v("lines", lines, "", Rule::any(), "Line probes: output/lines/NAME.csv.");
+  }
+};
+
+/// The whole case file.
+struct CaseConfig {
+  CaseSection case_;
+  FluidConfig fluid;
+  TimeConfig time;
+  std::optional<FlowConfig> flow;
+  std::optional<GridConfig> grid;
+  std::optional<FlierConfig> flier;
+  std::optional<KinematicsConfig> kinematics;
+  std::optional<DynamicsConfig> dynamics;
+  std::vector<PhaseConfig> phases;
+  OutputConfig output;
+
+  template <class V>
+  void fields(V& v) {
+    v("case", case_, "", Rule::any().must(), "What is simulated.");
+    v("fluid", fluid, "", Rule::any(), "The fluid.");
+    v("time", time, "", Rule::any(), "Time stepping and run length.");
+    v("flow", flow, "", Rule::any(), "Flow-solver parameters (flier and flow cases).");
+    v("grid", grid, "", Rule::any(), "The grid blocks (flier and flow cases).");
+    v("flier", flier, "", Rule::any(), "The flier's mass properties (flier and rigid_body cases).");
+    v("kinematics", kinematics, "", Rule::any(), "Wing kinematics (flier cases).");
+    v("dynamics", dynamics, "", Rule::any(), "The rigid body (flier and rigid_body cases).");
+    v("phases", phases, "", Rule::any(), "Flier cases: the run's phases in order, e.g. tethered then free.");
+    v("output", output, "", Rule::any(), "Outputs.");
+  }
+};
+
+}  // namespace freeflight::config

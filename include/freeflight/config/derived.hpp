@@ -1,0 +1,48 @@
+// Quantities that follow from a validated case: reference scales, the paper's dimensionless groups
+// (eqs. 1-3), the non-dimensional mass properties, run length and a memory estimate.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "freeflight/config/case_config.hpp"
+
+namespace freeflight::config {
+
+/// What the solver works with, derived once from the case (SI unless noted).
+struct Derived {
+  // Flier reference scales (paper eqs. 1-3); zero for other case types.
+  double amplitude_rad = 0.0;      ///< Phi of the first cycle, rad
+  double u_ref = 0.0;              ///< 2 Phi R f, m/s
+  double reynolds = 0.0;           ///< c_m u_ref / nu (flow cases: fluid.reynolds)
+  double reduced_frequency = 0.0;  ///< pi f c_m / u_ref
+  double period = 0.0;             ///< T = 1/f, s
+  double t_ref = 0.0;              ///< c_m / u_ref, s
+  double mass_nd = 0.0;            ///< M / (rho c_m^3)
+  double inertia_nd[3] = {0, 0, 0};  ///< J / (rho c_m^5)
+  double gravity_nd = 0.0;         ///< g c_m / u_ref^2
+  // Time stepping.
+  double dt = 0.0;                 ///< physical step (s; non-dimensional for flow cases)
+  double dt_nd = 0.0;              ///< dt / t_ref (flier), dt otherwise
+  std::int64_t steps = 0;          ///< steps this run will take (0 for steady cases)
+  double end_time = 0.0;           ///< physical time at the end of the run
+  double cycles = 0.0;             ///< wingbeat cycles at the end of the run (flier)
+  // Grid.
+  std::int64_t grid_points = 0;              ///< points over all blocks with known dims
+  std::int64_t grid_points_with_ghosts = 0;  ///< the same including ghost layers
+  double memory_bytes = 0.0;                 ///< estimate of the flow solver's memory, all ranks together
+};
+
+/// Doubles per grid point assumed by the memory estimate (coordinates, metrics, grid velocity,
+/// three solution levels, residual, update, pseudo-time step, iblank and work arrays).
+inline constexpr int kDoublesPerPoint = 48;
+
+/// Derives the quantities above from a case that passed validate().
+Derived derive(const CaseConfig& config);
+
+/// Human-readable lines (with formulas and units) for the start of a run and --dry-run.
+std::vector<std::string> describe(const CaseConfig& config, const Derived& derived);
+
+}  // namespace freeflight::config

@@ -1,0 +1,48 @@
+// The edge where YAML becomes a validated CaseConfig, and back (resolved case, key reference).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "freeflight/config/case_config.hpp"
+#include "freeflight/config/diagnostics.hpp"
+
+namespace freeflight::config {
+
+/// One `--set key.path=value` from the command line; value in YAML syntax.
+struct Override {
+  std::string path;   ///< e.g. "time.steps" or "grid.blocks[0].dims"
+  std::string value;  ///< e.g. "20" or "[61, 69, 53]"
+  std::string text;   ///< the argument as given, for messages
+};
+
+/// Splits "key.path=value"; throws core::InputError naming the argument when malformed.
+Override parse_override(const std::string& argument);
+
+/// A case file's text and the name used in messages.
+struct CaseSource {
+  std::string name;  ///< file path as given
+  std::string text;  ///< its bytes
+};
+
+/// Reads a case file, refusing what cannot be one (missing, a directory, unreadable, empty, binary,
+/// huge) with core::InputError naming the file and the problem.
+CaseSource read_case_file(const std::string& path);
+
+/// Refuses text that cannot be a case file (blank, NUL bytes, not UTF-8) with core::InputError.
+void check_case_text(const CaseSource& source);
+
+/// Parses `source` strictly, applies `overrides`, fills defaults and validates, collecting every
+/// problem; throws core::InputError with all of them (file:line:column, key path, rule, suggestion).
+CaseConfig load_case(const CaseSource& source, const std::vector<Override>& overrides);
+
+/// Cross-field checks and derived defaults (output folder, default sections). Called by load_case.
+void validate(CaseConfig& config, Diagnostics& diagnostics);
+
+/// The case with every value, defaults filled in, as YAML that load_case reads back to the same case.
+std::string to_yaml(const CaseConfig& config);
+
+/// Markdown reference of every key: meaning, type, unit, default, allowed values (docs/case-reference.md).
+std::string case_reference_markdown();
+
+}  // namespace freeflight::config

@@ -1,0 +1,36 @@
+# One static library per module. A module's link list is its "may touch" rule (design.md): what it
+# does not link, it cannot include.
+
+function(freeflight_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(freeflight_${name} STATIC ${M_SOURCES})
+  add_library(freeflight::${name} ALIAS freeflight_${name})
+  target_include_directories(freeflight_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include ${FREEFLIGHT_GENERATED_DIR})
+  target_link_libraries(freeflight_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  add_dependencies(freeflight_${name} freeflight_version)
+endfunction()
+
+freeflight_module(core
+  SOURCES core/text.cpp core/logger.cpp core/progress.cpp core/files.cpp
+  DEPS Eigen3::Eigen spdlog::spdlog fmt::fmt)
+
+freeflight_module(parallel
+  SOURCES parallel/environment.cpp
+  DEPS freeflight::core
+  PRIVATE_DEPS MPI::MPI_CXX)
+
+freeflight_module(config
+  SOURCES config/schema.cpp config/diagnostics.cpp config/reader.cpp config/validate.cpp config/writer.cpp
+          config/source.cpp config/derived.cpp
+  DEPS freeflight::core
+  PRIVATE_DEPS yaml-cpp)
+
+freeflight_module(app
+  SOURCES app/cli.cpp app/driver.cpp
+  DEPS freeflight::core freeflight::parallel freeflight::config
+  PRIVATE_DEPS CLI11::CLI11 yaml-cpp)
+
+add_executable(freeflight app/main.cpp)
+target_link_libraries(freeflight PRIVATE freeflight::app freeflight::parallel freeflight::core)
+set_target_properties(freeflight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS freeflight RUNTIME DESTINATION bin)

@@ -1,0 +1,134 @@
+#include "freeflight/app/driver.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+
+#include "freeflight/config/derived.hpp"
+#include "freeflight/config/loader.hpp"
+#include "freeflight/core/error.hpp"
+#include "freeflight/core/files.hpp"
+#include "freeflight/core/logger.hpp"
+#include "freeflight/core/progress.hpp"
+#include "freeflight/parallel/environment.hpp"
+#include "freeflight/version.hpp"
+
+namespace freeflight::app {
+namespace {
+
+/// Runs `work` on rank 0 only and makes every rank agree on the outcome: rank 0 rethrows its error,
+/// the others throw an error with the same exit code and no message of their own.
+template <class F>
+void on_root(F&& work) {
+  int code = 0;
+  std::exception_ptr failure;
+  if (parallel::world_rank() == 0) {
+    try {
+      work();
+    } catch (const core::Error& e) {
+      code = static_cast<int>(e.code());
+      failure = std::current_exception();
+    } catch (...) {
+      code = static_cast<int>(core::ExitCode::kInternal);
+      failure = std::current_exception();
+    }
+  }
+  code = parallel::max_over_ranks(code);
+  if (code == 0) return;
+  if (failure) std::rethrow_exception(failure);
+  throw core::Error(static_cast<core::ExitCode>(code), "");
+}
+
+/// The case text, read on rank 0 and broadcast, so every rank parses the same bytes.
+config::CaseSource read_source(const std::string& path) {
+  config::CaseSource source{path, {}};
+  std::string message;
+  if (parallel::world_rank() == 0) {
+    try {
+      source = config::read_case_file(path);
+    } catch (const core::InputError& e) {
+      message = e.what();
+    }
+  }
+  message = parallel::broadcast_from_root(message);
+  if (!message.empty()) throw core::InputError(message);
+  source.text = parallel::broadcast_from_root(source.text);
+  return source;
+}
+
+std::string yaml_quoted(const std::string& text) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << text;
+  return e.c_str();
+}
+
+std::string resolved_header(const CliOptions& o) {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  std::string h = fmt::format("# Resolved case: every value this run used, defaults filled in.\n"
+                              "# Written by {} on {} from {}\n",
+                              version_text(), stamp, o.case_file);
+  for (const auto& s : o.sets) h += fmt::format("#   --set {}\n", s);
+  if (!o.output.empty()) h += fmt::format("#   --output {}\n", o.output);
+  h += "# Rerun exactly with: freeflight case.resolved.yaml\n";
+  return h;
+}
+
+}  // namespace
+
+int run(const CliOptions& options) {
+  auto& log = core::logger();
+  if (options.print_case_reference) {
+    if (parallel::world_rank() == 0) fmt::print("{}", config::case_reference_markdown());
+    return 0;
+  }
+
+  std::vector<config::Override> overrides;
+  for (const auto& s : options.sets) overrides.push_back(config::parse_override(s));
+  if (!options.output.empty()) {
+    overrides.push_back({"output.directory", yaml_quoted(options.output), "--output " + options.output});
+  }
+
+  const config::CaseSource source = read_source(options.case_file);
+  const config::CaseConfig cfg = config::load_case(source, overrides);
+  const config::Derived derived = config::derive(cfg);
+
+  const std::string& out_dir = cfg.output.directory;
+  on_root([&] {
+    core::ensure_directory(out_dir);
+    core::add_log_file((std::filesystem::path(out_dir) / "freeflight.log").string());
+  });
+
+  log.info("{} on {} rank{}", version_text(), parallel::world_size(), parallel::world_size() == 1 ? "" : "s");
+  log.info("case '{}' ({}) from {}", cfg.case_.name, cfg.case_.type, options.case_file);
+  for (const auto& line : config::describe(cfg, derived)) log.info("  {}", line);
+
+  const std::string resolved = (std::filesystem::path(out_dir) / "case.resolved.yaml").string();
+  on_root([&] { core::write_file_atomically(resolved, resolved_header(options) + config::to_yaml(cfg)); });
+  log.info("resolved case written to {}", resolved);
+
+  if (!options.restart.empty()) {
+    if (options.dry_run) {
+      log.warn("--restart {}: restarting from snapshots is not implemented yet in this version", options.restart);
+    } else {
+      throw core::InputError(fmt::format(
+          "--restart {}: restarting from HDF5 snapshots is not implemented yet in freeflight {}", options.restart,
+          kVersion));
+    }
+  }
+
+  if (options.dry_run) {
+    log.info("dry run: the case is valid; nothing was solved");
+    return 0;
+  }
+
+  throw core::InputError(fmt::format(
+      "running '{}' cases is not implemented yet in freeflight {} (this version validates cases: use --dry-run)",
+      cfg.case_.type, kVersion));
+}
+
+}  // namespace freeflight::app

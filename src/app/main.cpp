@@ -1,0 +1,37 @@
+// freeflight: the executable. Every error ends here with a message and the exit code of design.md.
+#include <fmt/format.h>
+
+#include <exception>
+
+#include "freeflight/app/cli.hpp"
+#include "freeflight/app/driver.hpp"
+#include "freeflight/core/error.hpp"
+#include "freeflight/core/logger.hpp"
+#include "freeflight/parallel/environment.hpp"
+
+int main(int argc, char** argv) {
+  using namespace freeflight;
+  app::CliOptions options;
+  if (auto code = app::parse_cli(argc, argv, options)) return *code;
+
+  parallel::Environment mpi(argc, argv);
+  const int rank = parallel::world_rank();
+  int code = 0;
+  try {
+    core::init_logging(rank, options.log_level, options.quiet);
+    code = app::run(options);
+  } catch (const core::Error& e) {
+    code = static_cast<int>(e.code());
+    if (rank == 0 && *e.what() != '\0') {
+      core::logger().flush();
+      fmt::print(stderr, "freeflight: error: {}\n", e.what());
+    }
+  } catch (const std::exception& e) {
+    code = static_cast<int>(core::ExitCode::kInternal);
+    fmt::print(stderr, "freeflight: internal error on rank {}: {}\n", rank, e.what());
+  } catch (...) {
+    code = static_cast<int>(core::ExitCode::kInternal);
+    fmt::print(stderr, "freeflight: internal error on rank {}: unknown exception\n", rank);
+  }
+  return code;
+}

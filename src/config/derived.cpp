@@ -1,0 +1,96 @@
+#include "freeflight/config/derived.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace freeflight::config {
+
+Derived derive(const CaseConfig& c) {
+  Derived d;
+  const std::string& type = c.case_.type;
+  if (type == "flier" && c.flier && c.flier->mean_chord && c.flier->wing_length && c.kinematics &&
+      !c.kinematics->schedule.empty()) {
+    const FlierConfig& f = *c.flier;
+    const KinematicsConfig& k = *c.kinematics;
+    d.amplitude_rad = k.schedule.front().amplitude * std::numbers::pi / 180.0;
+    const double L = *f.mean_chord, rho = c.fluid.density;
+    d.u_ref = 2.0 * d.amplitude_rad * *f.wing_length * k.frequency;
+    d.reynolds = L * d.u_ref / c.fluid.kinematic_viscosity;
+    d.reduced_frequency = std::numbers::pi * k.frequency * L / d.u_ref;
+    d.period = 1.0 / k.frequency;
+    d.t_ref = L / d.u_ref;
+    d.mass_nd = f.mass / (rho * L * L * L);
+    for (int i = 0; i < 3; ++i) d.inertia_nd[i] = f.inertia[i] / (rho * std::pow(L, 5));
+    d.gravity_nd = f.gravity * L / (d.u_ref * d.u_ref);
+    d.dt = c.time.dt ? *c.time.dt : d.period / static_cast<double>(c.time.steps_per_cycle.value_or(1));
+    d.dt_nd = d.dt / d.t_ref;
+    const double end_cycle = c.phases.empty() ? 0.0 : static_cast<double>(c.phases.back().until_cycle);
+    const double span = end_cycle * d.period - c.time.start;
+    d.steps = c.time.steps ? *c.time.steps : static_cast<std::int64_t>(std::llround(std::max(0.0, span) / d.dt));
+    d.end_time = c.time.start + static_cast<double>(d.steps) * d.dt;
+    d.cycles = d.end_time / d.period;
+  } else if (c.time.mode == "unsteady" && c.time.dt) {
+    d.dt = *c.time.dt;
+    d.dt_nd = d.dt;
+    d.steps = c.time.steps ? *c.time.steps
+                           : static_cast<std::int64_t>(std::llround((c.time.end.value_or(c.time.start) - c.time.start) / d.dt));
+    d.end_time = c.time.start + static_cast<double>(d.steps) * d.dt;
+  }
+  if (type == "flow" && c.fluid.reynolds) d.reynolds = *c.fluid.reynolds;
+  if (c.grid) {
+    const auto g = c.grid->ghost_layers;
+    for (const auto& b : c.grid->blocks) {
+      if (!b.dims) continue;
+      const auto& n = *b.dims;
+      d.grid_points += n[0] * n[1] * n[2];
+      d.grid_points_with_ghosts += (n[0] + 2 * g) * (n[1] + 2 * g) * (n[2] + 2 * g);
+    }
+    d.memory_bytes = static_cast<double>(d.grid_points_with_ghosts) * kDoublesPerPoint * sizeof(double);
+  }
+  return d;
+}
+
+std::vector<std::string> describe(const CaseConfig& c, const Derived& d) {
+  std::vector<std::string> lines;
+  const std::string& type = c.case_.type;
+  if (type == "flier" && d.u_ref > 0) {
+    const FlierConfig& f = *c.flier;
+    lines.push_back(fmt::format("reference velocity u_ref = 2*Phi*R*f = {:.3g} m/s ({:.6g}; Phi = {:.6g} deg of cycle 1)",
+                                d.u_ref, d.u_ref, d.amplitude_rad * 180.0 / std::numbers::pi));
+    lines.push_back(fmt::format("Reynolds number Re = c_m*u_ref/nu = {:.0f} ({:.6g})", d.reynolds, d.reynolds));
+    lines.push_back(
+        fmt::format("reduced frequency k = pi*f*c_m/u_ref = {:.2f} ({:.6g})", d.reduced_frequency, d.reduced_frequency));
+    lines.push_back(fmt::format("reference length c_m = {:.6g} m, reference time t_ref = c_m/u_ref = {:.6g} s, "
+                                "wingbeat period T = {:.6g} s = {:.6g} t_ref",
+                                *f.mean_chord, d.t_ref, d.period, d.period / d.t_ref));
+    lines.push_back(fmt::format("non-dimensional mass M/(rho*c_m^3) = {:.6g}", d.mass_nd));
+    lines.push_back(fmt::format("non-dimensional inertia J/(rho*c_m^5) = [{:.6g}, {:.6g}, {:.6g}]", d.inertia_nd[0],
+                                d.inertia_nd[1], d.inertia_nd[2]));
+    lines.push_back(fmt::format("non-dimensional gravity g*c_m/u_ref^2 = {:.6g}", d.gravity_nd));
+    lines.push_back(fmt::format("time step dt = {:.6g} s = {:.6g} t_ref = T/{:.6g}; {} steps to t/T = {:.6g}", d.dt,
+                                d.dt_nd, d.period / d.dt, d.steps, d.cycles));
+  } else if (c.time.mode == "steady") {
+    lines.push_back(fmt::format("steady: up to {} pseudo-time iterations", c.flow ? c.flow->steady_max_iterations : 0));
+  } else {
+    lines.push_back(fmt::format("time step dt = {:.6g}{}; {} steps from t = {:.6g} to t = {:.6g}", d.dt,
+                                type == "flow" ? "" : " s", d.steps, c.time.start, d.end_time));
+  }
+  if (type == "flow") lines.push_back(fmt::format("Reynolds number Re = {:.6g}", d.reynolds));
+  if (type == "rigid_body" && c.flier) {
+    const FlierConfig& f = *c.flier;
+    lines.push_back(fmt::format("mass = {:.6g} kg, principal inertia = [{:.6g}, {:.6g}, {:.6g}] kg m^2, gravity = {:.6g} m/s^2",
+                                f.mass, f.inertia[0], f.inertia[1], f.inertia[2], f.gravity));
+  }
+  if (c.grid) {
+    lines.push_back(fmt::format("grid: {} blocks, {} points ({} with {} ghost layers)", c.grid->blocks.size(),
+                                d.grid_points, d.grid_points_with_ghosts, c.grid->ghost_layers));
+    lines.push_back(fmt::format("memory estimate: {:.1f} MiB for the flow solver over all ranks ({} doubles per point "
+                                "incl. ghosts; an estimate, not a measurement)",
+                                d.memory_bytes / (1024.0 * 1024.0), kDoublesPerPoint));
+  }
+  return lines;
+}
+
+}  // namespace freeflight::config

@@ -1,0 +1,284 @@
+// Cross-field checks of a parsed case, and the defaults that depend on other keys.
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "freeflight/config/loader.hpp"
+
+namespace freeflight::config {
+namespace {
+
+/// Sections a case type needs, may have, or must not have.
+void check_sections(CaseConfig& c, Diagnostics& d) {
+  const std::string& type = c.case_.type;
+  const std::string at = "case.type";
+  auto need = [&](bool present, const char* section) {
+    if (!present) d.error(at, fmt::format("case.type is '{}': the case needs a '{}:' section", type, section));
+  };
+  auto forbid = [&](bool present, const char* section, const char* why) {
+    if (present) d.error(section, fmt::format("'{}:' does not belong in a '{}' case ({})", section, type, why));
+  };
+  if (type == "flier") {
+    need(c.flier.has_value(), "flier");
+    need(c.kinematics.has_value(), "kinematics");
+    need(c.grid.has_value(), "grid");
+    need(!c.phases.empty(), "phases");
+    if (!c.flow) c.flow.emplace();
+    if (!c.dynamics) c.dynamics.emplace();
+  } else if (type == "rigid_body") {
+    need(c.flier.has_value(), "flier");
+    forbid(c.grid.has_value(), "grid", "a rigid_body case has no fluid");
+    forbid(c.flow.has_value(), "flow", "a rigid_body case has no fluid");
+    forbid(c.kinematics.has_value(), "kinematics", "a rigid_body case has no wings");
+    forbid(!c.phases.empty(), "phases", "phases are for flier cases");
+    if (!c.dynamics) c.dynamics.emplace();
+  } else if (type == "flow") {
+    need(c.grid.has_value(), "grid");
+    forbid(c.flier.has_value(), "flier", "a flow case has no flier");
+    forbid(c.kinematics.has_value(), "kinematics", "a flow case has no flier");
+    forbid(c.dynamics.has_value(), "dynamics", "a flow case has no rigid body");
+    forbid(!c.phases.empty(), "phases", "phases are for flier cases");
+    if (!c.flow) c.flow.emplace();
+  }
+}
+
+void check_fluid(const CaseConfig& c, Diagnostics& d) {
+  if (c.case_.type == "flow" && !c.fluid.reynolds) {
+    d.error("fluid", "a 'flow' case is non-dimensional: give fluid.reynolds (Re = U L / nu)");
+  }
+  if (c.case_.type != "flow" && c.fluid.reynolds) {
+    d.error("fluid.reynolds",
+            fmt::format("fluid.reynolds is only for 'flow' cases; a '{}' case derives Re from its flier and "
+                        "fluid.kinematic_viscosity: remove it",
+                        c.case_.type));
+  }
+}
+
+void check_time(const CaseConfig& c, Diagnostics& d) {
+  const TimeConfig& t = c.time;
+  const std::string& type = c.case_.type;
+  if (t.mode == "steady") {
+    if (type != "flow") d.error("time.mode", fmt::format("time.mode 'steady' is only for 'flow' cases, not '{}'", type));
+    return;
+  }
+  if (type == "flier") {
+    if (t.dt.has_value() == t.steps_per_cycle.has_value()) {
+      d.error("time", "a flier case gives exactly one of time.dt and time.steps_per_cycle");
+    }
+    if (t.end) d.error("time.end", "a flier run ends with its last phase: remove time.end (time.steps shortens a run)");
+  } else {
+    if (t.steps_per_cycle) d.error("time.steps_per_cycle", "time.steps_per_cycle is for flier cases: give time.dt");
+    if (!t.dt) d.error("time", fmt::format("an unsteady '{}' case needs time.dt", type));
+    if (!t.end && !t.steps) d.error("time", "give the run length as time.end or time.steps");
+    if (t.end && *t.end <= t.start) {
+      d.error("time.end", fmt::format("time.end = {} must be after time.start = {}", *t.end, t.start));
+    }
+  }
+}
+
+void check_flier(const CaseConfig& c, Diagnostics& d) {
+  if (!c.flier) return;
+  const FlierConfig& f = *c.flier;
+  if (c.case_.type == "flier") {
+    if (!f.mean_chord) d.error("flier", "a flier case needs flier.mean_chord (m), the reference length");
+    if (!f.wing_length) d.error("flier", "a flier case needs flier.wing_length (m)");
+  }
+  if (f.inertia_tensor) {
+    const Mat3& m = *f.inertia_tensor;
+    Eigen::Matrix3d J;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) J(i, j) = m[i][j];
+    const double scale = J.cwiseAbs().maxCoeff();
+    if (!((J - J.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * scale)) {
+      d.error("flier.inertia_tensor", "flier.inertia_tensor must be symmetric");
+    } else if (Eigen::LLT<Eigen::Matrix3d>(J).info() != Eigen::Success || !(scale > 0)) {
+      d.error("flier.inertia_tensor", "flier.inertia_tensor must be positive definite");
+    }
+  }
+  if (f.wing_mass && !f.body_mass) {
+    d.error("flier.wing_mass", "give flier.body_mass with flier.wing_mass (or body_mass alone: m_w = (M - m_b)/2)");
+  }
+  if (f.body_mass) {
+    if (*f.body_mass >= f.mass) {
+      d.error("flier.body_mass", fmt::format("flier.body_mass = {} kg must be less than flier.mass = {} kg",
+                                             *f.body_mass, f.mass));
+    } else if (f.wing_mass) {
+      const double total = *f.body_mass + 2.0 * *f.wing_mass;
+      if (std::abs(total - f.mass) > 1e-9 * f.mass) {
+        d.error("flier.wing_mass",
+                fmt::format("body_mass + 2 wing_mass = {} kg, but flier.mass = {} kg: they must agree", total, f.mass));
+      }
+    }
+  }
+}
+
+void check_series(const FourierSeries& s, const std::string& path, Diagnostics& d) {
+  if (s.a.size() != s.b.size()) {
+    d.error(path, fmt::format("{}: a has {} coefficients and b has {}: they must match", path, s.a.size(), s.b.size()));
+  } else if (!s.b.empty() && s.b[0] != 0.0) {
+    d.error(path + ".b", fmt::format("{}.b[0] must be 0 (there is no constant sine term)", path));
+  }
+}
+
+/// The schedule rows must tile cycles 1..N in order; a flier's phases must lie within them.
+void check_kinematics(CaseConfig& c, Diagnostics& d) {
+  if (!c.kinematics) return;
+  KinematicsConfig& k = *c.kinematics;
+  check_series(k.fourier.positional, "kinematics.fourier.positional", d);
+  check_series(k.fourier.elevation, "kinematics.fourier.elevation", d);
+  check_series(k.fourier.feathering, "kinematics.fourier.feathering", d);
+  if (k.waveform == "berman_wang" && !k.berman_wang) k.berman_wang.emplace();
+  std::int64_t next = 1;
+  for (std::size_t i = 0; i < k.schedule.size(); ++i) {
+    const auto& row = k.schedule[i];
+    const std::string path = fmt::format("kinematics.schedule[{}].cycles", i);
+    if (row.cycles[1] < row.cycles[0]) {
+      d.error(path, fmt::format("{} = [{}, {}]: the last cycle comes before the first", path, row.cycles[0], row.cycles[1]));
+      return;
+    }
+    if (row.cycles[0] != next) {
+      d.error(path, fmt::format("{} starts at cycle {}, but the rows before end at cycle {}: rows must follow each "
+                                "other without gap or overlap, from cycle 1",
+                                path, row.cycles[0], next - 1));
+      return;
+    }
+    next = row.cycles[1] + 1;
+  }
+  const std::int64_t last = next - 1;
+  if (!c.phases.empty() && c.phases.back().until_cycle > last) {
+    d.error("kinematics.schedule",
+            fmt::format("the schedule covers cycles 1..{}, but the last phase runs until cycle {}", last,
+                        c.phases.back().until_cycle));
+  }
+}
+
+void check_phases(const CaseConfig& c, Diagnostics& d) {
+  std::set<std::string> names;
+  std::int64_t previous = 0;
+  for (std::size_t i = 0; i < c.phases.size(); ++i) {
+    const auto& p = c.phases[i];
+    const std::string path = fmt::format("phases[{}]", i);
+    if (!names.insert(p.name).second) d.error(path + ".name", fmt::format("phase name '{}' is used twice", p.name));
+    if (p.until_cycle <= previous) {
+      d.error(path + ".until_cycle", fmt::format("{}.until_cycle = {} must be after the previous phase's end ({})", path,
+                                                 p.until_cycle, previous));
+    }
+    previous = p.until_cycle;
+  }
+}
+
+void check_dynamics(const CaseConfig& c, Diagnostics& d) {
+  if (!c.dynamics) return;
+  const DynamicsConfig& dy = *c.dynamics;
+  if (c.case_.type == "rigid_body" && dy.aerodynamics == "cfd") {
+    d.error("dynamics.aerodynamics",
+            "a rigid_body case has no fluid: set dynamics.aerodynamics to 'none' or 'constant'");
+  }
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < dy.frozen.size(); ++i) {
+    if (!seen.insert(dy.frozen[i]).second) {
+      d.error(fmt::format("dynamics.frozen[{}]", i), fmt::format("'{}' is listed twice in dynamics.frozen", dy.frozen[i]));
+    }
+  }
+}
+
+void check_grid(CaseConfig& c, Diagnostics& d) {
+  if (!c.grid) return;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < c.grid->blocks.size(); ++i) {
+    BlockConfig& b = c.grid->blocks[i];
+    const std::string path = fmt::format("grid.blocks[{}]", i);
+    if (!names.insert(b.name).second) d.error(path + ".name", fmt::format("block name '{}' is used twice", b.name));
+    if (b.generator != "plot3d" && !b.dims) {
+      d.error(path, fmt::format("{} (block '{}') needs dims: [ni, nj, nk]", path, b.name));
+    }
+    const std::pair<const char*, bool> sections[] = {{"cartesian", b.cartesian.has_value()},
+                                                    {"sphere", b.sphere.has_value()},
+                                                    {"body", b.body.has_value()},
+                                                    {"wing", b.wing.has_value()},
+                                                    {"plot3d", b.plot3d.has_value()}};
+    for (const auto& [name, present] : sections) {
+      if (present && b.generator != name) {
+        d.error(fmt::format("{}.{}", path, name),
+                fmt::format("block '{}' has a '{}:' section, but its generator is '{}'", b.name, name, b.generator));
+      }
+    }
+    if (b.generator == "cartesian") {
+      if (!b.cartesian) {
+        d.error(path, fmt::format("block '{}' (generator cartesian) needs a 'cartesian:' section with its extents", b.name));
+      } else {
+        const CartesianGenerator& g = *b.cartesian;
+        for (int a = 0; a < 3; ++a) {
+          if (!(g.extent_min[a] < g.extent_max[a])) {
+            d.error(path + ".cartesian.extent_max",
+                    fmt::format("block '{}': extent_max[{}] = {} must exceed extent_min[{}] = {}", b.name, a,
+                                g.extent_max[a], a, g.extent_min[a]));
+          }
+        }
+        if (g.uniform_min.has_value() != g.uniform_max.has_value()) {
+          d.error(path + ".cartesian", fmt::format("block '{}': give both uniform_min and uniform_max, or neither", b.name));
+        } else if (g.uniform_min) {
+          for (int a = 0; a < 3; ++a) {
+            const double lo = (*g.uniform_min)[a], hi = (*g.uniform_max)[a];
+            if (!(g.extent_min[a] <= lo && lo < hi && hi <= g.extent_max[a])) {
+              d.error(path + ".cartesian.uniform_min",
+                      fmt::format("block '{}': the uniform core [{}, {}] on axis {} must lie inside the extent [{}, {}]",
+                                  b.name, lo, hi, a, g.extent_min[a], g.extent_max[a]));
+            }
+          }
+        }
+      }
+    }
+    if (b.generator == "plot3d" && !b.plot3d) {
+      d.error(path, fmt::format("block '{}' (generator plot3d) needs a 'plot3d:' section naming the file", b.name));
+    }
+    if (b.generator == "sphere" && !b.sphere) b.sphere.emplace();
+    if (b.generator == "body" && !b.body) b.body.emplace();
+    if (b.generator == "wing" && !b.wing) b.wing.emplace();
+    if (b.sphere && !(b.sphere->outer_radius > b.sphere->radius)) {
+      d.error(path + ".sphere.outer_radius", fmt::format("block '{}': outer_radius must exceed radius", b.name));
+    }
+    if (c.case_.type == "flow" && b.attached_to != "none" && b.attached_to != "body") {
+      d.error(path + ".attached_to", fmt::format("block '{}': a flow case has no wings to attach to", b.name));
+    }
+  }
+}
+
+void check_output(CaseConfig& c, Diagnostics& d) {
+  OutputConfig& o = c.output;
+  if (o.directory.empty()) o.directory = "output/" + c.case_.name;
+  if (o.snapshots.every_cycles > 0 && c.case_.type != "flier") {
+    d.error("output.snapshots.every_cycles", "output.snapshots.every_cycles is for flier cases: use every_steps");
+  }
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < o.probes.size(); ++i) {
+    if (!names.insert(o.probes[i].name).second) {
+      d.error(fmt::format("output.probes[{}].name", i), fmt::format("probe name '{}' is used twice", o.probes[i].name));
+    }
+  }
+  names.clear();
+  for (std::size_t i = 0; i < o.lines.size(); ++i) {
+    if (!names.insert(o.lines[i].name).second) {
+      d.error(fmt::format("output.lines[{}].name", i), fmt::format("line name '{}' is used twice", o.lines[i].name));
+    }
+  }
+}
+
+}  // namespace
+
+void validate(CaseConfig& config, Diagnostics& diagnostics) {
+  check_sections(config, diagnostics);
+  check_fluid(config, diagnostics);
+  check_time(config, diagnostics);
+  check_flier(config, diagnostics);
+  check_phases(config, diagnostics);
+  check_kinematics(config, diagnostics);
+  check_dynamics(config, diagnostics);
+  check_grid(config, diagnostics);
+  check_output(config, diagnostics);
+}
+
+}  // namespace freeflight::config

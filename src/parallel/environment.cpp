@@ -1,0 +1,66 @@
+#include "freeflight/parallel/environment.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace freeflight::parallel {
+namespace {
+bool mpi_active() {
+  int initialized = 0, finalized = 0;
+  MPI_Initialized(&initialized);
+  MPI_Finalized(&finalized);
+  return initialized && !finalized;
+}
+}  // namespace
+
+Environment::Environment(int& argc, char**& argv) {
+  if (!mpi_active()) MPI_Init(&argc, &argv);
+}
+
+Environment::~Environment() {
+  if (mpi_active()) MPI_Finalize();
+}
+
+int world_rank() {
+  if (!mpi_active()) return 0;
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+int world_size() {
+  if (!mpi_active()) return 1;
+  int s = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &s);
+  return s;
+}
+
+std::string broadcast_from_root(const std::string& text) {
+  if (!mpi_active() || world_size() == 1) return text;
+  unsigned long long n = text.size();
+  MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  std::string out = world_rank() == 0 ? text : std::string(n, '\0');
+  // Large texts go in chunks that fit an int count.
+  constexpr unsigned long long kChunk = 1ull << 30;
+  for (unsigned long long offset = 0; offset < n; offset += kChunk) {
+    const int count = static_cast<int>(std::min(kChunk, n - offset));
+    MPI_Bcast(out.data() + offset, count, MPI_CHAR, 0, MPI_COMM_WORLD);
+  }
+  return out;
+}
+
+int max_over_ranks(int value) {
+  if (!mpi_active() || world_size() == 1) return value;
+  int out = value;
+  MPI_Allreduce(&value, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return out;
+}
+
+void abort_all(int code) {
+  if (mpi_active()) MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);
+}
+
+}  // namespace freeflight::parallel

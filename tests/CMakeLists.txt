@@ -1,0 +1,44 @@
+include(GoogleTest)
+
+# A GoogleTest binary for one module (design.md: tests/unit/<module>/, label `unit`).
+function(freeflight_unit_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FREEFLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FREEFLIGHT_BINARY="$<TARGET_FILE:freeflight>"
+    FREEFLIGHT_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+freeflight_unit_test(unit_core
+  SOURCES unit/core/test_text.cpp unit/core/test_progress.cpp unit/core/test_files.cpp
+  LIBS freeflight::core)
+
+freeflight_unit_test(unit_config
+  SOURCES unit/config/test_loader.cpp unit/config/test_cases.cpp unit/config/test_derived.cpp
+  LIBS freeflight::config)
+
+# The executable as a user runs it: exit codes and messages.
+freeflight_unit_test(cli_tests
+  SOURCES cli/test_cli.cpp
+  LIBS freeflight::core
+  LABELS cli)
+add_dependencies(cli_tests freeflight)
+
+# The same executable under mpiexec at 2 ranks (label `mpi`).
+set(FREEFLIGHT_MPIEXEC ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --allow-run-as-root)
+add_test(NAME mpi_dry_run_2_ranks
+  COMMAND ${CMAKE_COMMAND} -E env OMPI_MCA_rmaps_base_oversubscribe=1
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/expect.sh 0 "on 2 ranks"
+          ${FREEFLIGHT_MPIEXEC} $<TARGET_FILE:freeflight> ${PROJECT_SOURCE_DIR}/cases/drosophila/case2.yaml
+          --dry-run --output ${PROJECT_BINARY_DIR}/test-tmp/mpi_dry_run)
+add_test(NAME mpi_bad_case_2_ranks
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/expect.sh 2 "must be > 0"
+          ${FREEFLIGHT_MPIEXEC} $<TARGET_FILE:freeflight> ${PROJECT_SOURCE_DIR}/cases/drosophila/tethered.yaml
+          --dry-run --set fluid.kinematic_viscosity=-1 --output ${PROJECT_BINARY_DIR}/test-tmp/mpi_bad)
+set_tests_properties(mpi_dry_run_2_ranks mpi_bad_case_2_ranks PROPERTIES LABELS mpi TIMEOUT 120)

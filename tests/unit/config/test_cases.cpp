@@ -1,0 +1,142 @@
+// The shipped cases: they load, they say what the paper says, and the key reference is current.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "freeflight/config/loader.hpp"
+
+using namespace freeflight;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kCases = fs::path(FREEFLIGHT_SOURCE_DIR) / "cases";
+
+config::CaseConfig load_file(const fs::path& p, const std::vector<std::string>& sets = {}) {
+  std::vector<config::Override> o;
+  for (const auto& s : sets) o.push_back(config::parse_override(s));
+  return config::load_case(config::read_case_file(p.string()), o);
+}
+
+std::vector<fs::path> shipped_cases() {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::recursive_directory_iterator(kCases)) {
+    if (e.path().extension() == ".yaml") out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+}  // namespace
+
+TEST(ShippedCases, EveryCaseLoadsAndRoundTrips) {
+  const auto cases = shipped_cases();
+  ASSERT_GE(cases.size(), 3u);
+  for (const auto& p : cases) {
+    SCOPED_TRACE(p.string());
+    config::CaseConfig c;
+    ASSERT_NO_THROW(c = load_file(p));
+    const std::string once = config::to_yaml(c);
+    const auto again = config::load_case(config::CaseSource{"resolved", once}, {});
+    EXPECT_EQ(config::to_yaml(again), once);
+  }
+}
+
+TEST(ShippedCases, DrosophilaMatchesThePaperTables) {
+  for (const char* name : {"tethered.yaml", "case1.yaml", "case2.yaml"}) {
+    SCOPED_TRACE(name);
+    const auto c = load_file(kCases / "drosophila" / name);
+    // Table 2.
+    EXPECT_DOUBLE_EQ(*c.flier->mean_chord, 0.80e-3);
+    EXPECT_DOUBLE_EQ(*c.flier->wing_length, 2.39e-3);
+    EXPECT_DOUBLE_EQ(c.kinematics->frequency, 218.0);
+    EXPECT_DOUBLE_EQ(c.flier->mass, 0.96e-6);
+    EXPECT_DOUBLE_EQ(c.flier->inertia[0], 7.08e-14);
+    EXPECT_DOUBLE_EQ(c.flier->inertia[1], 1.12e-12);
+    EXPECT_DOUBLE_EQ(c.flier->inertia[2], 1.10e-12);
+    EXPECT_DOUBLE_EQ(c.flier->gravity, 9.80665);
+    EXPECT_DOUBLE_EQ(c.fluid.density, 1.225);
+    EXPECT_DOUBLE_EQ(c.fluid.kinematic_viscosity, 1.5e-5);
+    // Table 1.
+    const auto& b = c.grid->blocks;
+    ASSERT_EQ(b.size(), 4u);
+    const std::array<std::int64_t, 3> body{33, 33, 9}, wing{33, 35, 13}, background{61, 69, 53};
+    EXPECT_EQ(*b[0].dims, background);
+    EXPECT_EQ(*b[1].dims, body);
+    EXPECT_EQ(*b[2].dims, wing);
+    EXPECT_EQ(*b[3].dims, wing);
+    // Tethered phase: cycles 1-5 at Phi = 132.5, mean 8.0, ASPA 50 (Table 3).
+    EXPECT_EQ(c.phases.front().mode, "tethered");
+    EXPECT_EQ(c.phases.front().until_cycle, 5);
+    const auto& row = c.kinematics->schedule.front();
+    EXPECT_EQ(row.cycles[0], 1);
+    EXPECT_DOUBLE_EQ(row.amplitude, 132.5);
+    EXPECT_DOUBLE_EQ(row.mean_positional, 8.0);
+    EXPECT_DOUBLE_EQ(row.aspa, 50.0);
+  }
+}
+
+TEST(ShippedCases, Case2ScheduleIsTable3) {
+  const auto c = load_file(kCases / "drosophila" / "case2.yaml");
+  struct Row {
+    int first, last;
+    double amplitude, mean, aspa;
+  };
+  const Row table3[] = {{1, 5, 132.5, 8.0, 50.0}, {6, 6, 137.5, 11.7, 62.0}, {7, 7, 144.0, 6.5, 50.0},
+                        {8, 8, 134.3, 7.6, 47.0}, {9, 12, 136.5, 8.0, 47.0}};
+  const auto& s = c.kinematics->schedule;
+  ASSERT_EQ(s.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(s[i].cycles[0], table3[i].first);
+    EXPECT_EQ(s[i].cycles[1], table3[i].last);
+    EXPECT_DOUBLE_EQ(s[i].amplitude, table3[i].amplitude);
+    EXPECT_DOUBLE_EQ(s[i].mean_positional, table3[i].mean);
+    EXPECT_DOUBLE_EQ(s[i].aspa, table3[i].aspa);
+  }
+  ASSERT_EQ(c.phases.size(), 2u);
+  EXPECT_EQ(c.phases[1].mode, "free");
+  EXPECT_EQ(c.phases[1].until_cycle, 12);
+}
+
+TEST(ShippedCases, ScheduleMustCoverThePhases) {
+  const auto e = [&] {
+    try {
+      load_file(kCases / "drosophila" / "case1.yaml", {"kinematics.schedule[0].cycles=[1, 10]"});
+    } catch (const std::exception& x) {
+      return std::string(x.what());
+    }
+    return std::string();
+  }();
+  EXPECT_NE(e.find("the schedule covers cycles 1..10, but the last phase runs until cycle 12"), std::string::npos) << e;
+  const auto gap = [&] {
+    try {
+      load_file(kCases / "drosophila" / "case2.yaml", {"kinematics.schedule[2].cycles=[8, 8]"});
+    } catch (const std::exception& x) {
+      return std::string(x.what());
+    }
+    return std::string();
+  }();
+  EXPECT_NE(gap.find("kinematics.schedule[2].cycles starts at cycle 8, but the rows before end at cycle 6"),
+            std::string::npos)
+      << gap;
+}
+
+TEST(CaseReference, DocsFileIsCurrent) {
+  std::ifstream in(fs::path(FREEFLIGHT_SOURCE_DIR) / "docs" / "case-reference.md");
+  ASSERT_TRUE(in) << "docs/case-reference.md is missing";
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_TRUE(s.str() == config::case_reference_markdown())
+      << "docs/case-reference.md is out of date: regenerate it with\n"
+         "  build/bin/freeflight --print-case-reference > docs/case-reference.md";
+}
+
+TEST(CaseReference, DocumentsEveryKeyWithUnitAndDefault) {
+  const std::string md = config::case_reference_markdown();
+  for (const char* key : {"`time.steps_per_cycle`", "`flier.inertia`", "`fluid.kinematic_viscosity`",
+                          "`kinematics.schedule[].aspa`", "`grid.blocks[].boundaries.kmin.type`",
+                          "`output.snapshots.keep`", "`output.lines[].points`", "`dynamics.initial.pitch_deg`"}) {
+    EXPECT_NE(md.find(key), std::string::npos) << key;
+  }
+  EXPECT_NE(md.find("| `fluid.kinematic_viscosity` | number | m^2/s | 1.5e-05 | > 0 |"), std::string::npos);
+}

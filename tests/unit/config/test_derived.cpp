@@ -1,0 +1,61 @@
+// Derived quantities against the paper's Table 2 and their definitions (eqs. 1-3).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "freeflight/config/derived.hpp"
+#include "freeflight/config/loader.hpp"
+
+using namespace freeflight;
+
+namespace {
+config::CaseConfig tethered() {
+  const auto p = std::filesystem::path(FREEFLIGHT_SOURCE_DIR) / "cases" / "drosophila" / "tethered.yaml";
+  return config::load_case(config::read_case_file(p.string()), {});
+}
+}  // namespace
+
+TEST(Derived, PaperTable2ReferenceValues) {
+  const auto d = config::derive(tethered());
+  // The paper prints u_ref = 2.41 m/s, Re = 129, k = 0.23.
+  EXPECT_NEAR(d.u_ref, 2.41, 0.005);
+  EXPECT_EQ(std::lround(d.reynolds), 129);
+  EXPECT_NEAR(d.reduced_frequency, 0.23, 0.005);
+  // And by their definitions, eqs. (1)-(3).
+  const double phi = 132.5 * std::numbers::pi / 180.0;
+  const double u = 2.0 * phi * 2.39e-3 * 218.0;
+  EXPECT_NEAR(d.u_ref, u, 1e-12 * u);
+  EXPECT_NEAR(d.reynolds, 0.8e-3 * u / 1.5e-5, 1e-9);
+  EXPECT_NEAR(d.reduced_frequency, std::numbers::pi * 218.0 * 0.8e-3 / u, 1e-12);
+}
+
+TEST(Derived, NonDimensionalMassPropertiesAndTime) {
+  const auto d = config::derive(tethered());
+  const double rho = 1.225, L = 0.8e-3, u = d.u_ref;
+  EXPECT_NEAR(d.mass_nd, 0.96e-6 / (rho * L * L * L), 1e-9);
+  EXPECT_NEAR(d.inertia_nd[1], 1.12e-12 / (rho * std::pow(L, 5)), 1e-9);
+  EXPECT_NEAR(d.gravity_nd, 9.80665 * L / (u * u), 1e-15);
+  EXPECT_NEAR(d.period, 1.0 / 218.0, 1e-15);
+  EXPECT_NEAR(d.dt, d.period / 400.0, 1e-18);
+  EXPECT_EQ(d.steps, 2000);  // 5 cycles at 400 steps per cycle
+  EXPECT_NEAR(d.cycles, 5.0, 1e-12);
+}
+
+TEST(Derived, GridPointsOfTable1AndMemoryEstimate) {
+  const auto d = config::derive(tethered());
+  EXPECT_EQ(d.grid_points, 61 * 69 * 53 + 33 * 33 * 9 + 2 * 33 * 35 * 13);
+  const std::int64_t ghosts = 65 * 73 * 57 + 37 * 37 * 13 + 2 * 37 * 39 * 17;
+  EXPECT_EQ(d.grid_points_with_ghosts, ghosts);
+  EXPECT_DOUBLE_EQ(d.memory_bytes, static_cast<double>(ghosts) * config::kDoublesPerPoint * 8.0);
+}
+
+TEST(Derived, StepsOverrideShortensTheRun) {
+  auto c = config::load_case(
+      config::read_case_file((std::filesystem::path(FREEFLIGHT_SOURCE_DIR) / "cases/drosophila/tethered.yaml").string()),
+      {config::parse_override("time.steps=20")});
+  const auto d = config::derive(c);
+  EXPECT_EQ(d.steps, 20);
+  EXPECT_NEAR(d.cycles, 20.0 / 400.0, 1e-12);
+}
