@@ -11,7 +11,7 @@ function(freeflight_module name)
 endfunction()
 
 freeflight_module(core
-  SOURCES core/text.cpp core/logger.cpp core/progress.cpp core/files.cpp
+  SOURCES core/text.cpp core/logger.cpp core/progress.cpp core/files.cpp core/rotation.cpp
   DEPS Eigen3::Eigen spdlog::spdlog fmt::fmt)
 
 freeflight_module(parallel
@@ -25,9 +25,22 @@ freeflight_module(config
   DEPS freeflight::core
   PRIVATE_DEPS yaml-cpp)
 
+freeflight_module(kinematics
+  SOURCES kinematics/waveform.cpp kinematics/wing_kinematics.cpp kinematics/pose.cpp kinematics/geometry.cpp
+  DEPS freeflight::core)
+
+freeflight_module(dynamics
+  SOURCES dynamics/rigid_body.cpp
+  DEPS freeflight::core)
+
+freeflight_module(io
+  SOURCES io/timeseries.cpp
+  DEPS freeflight::core)
+
 freeflight_module(app
-  SOURCES app/cli.cpp app/driver.cpp
-  DEPS freeflight::core freeflight::parallel freeflight::config
+  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp
+  DEPS freeflight::core freeflight::parallel freeflight::config freeflight::kinematics freeflight::dynamics
+       freeflight::io
   PRIVATE_DEPS CLI11::CLI11 yaml-cpp)
 
 add_executable(freeflight app/main.cpp)

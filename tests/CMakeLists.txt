@@ -16,8 +16,16 @@ function(freeflight_unit_test name)
 endfunction()
 
 freeflight_unit_test(unit_core
-  SOURCES unit/core/test_text.cpp unit/core/test_progress.cpp unit/core/test_files.cpp
+  SOURCES unit/core/test_text.cpp unit/core/test_progress.cpp unit/core/test_files.cpp unit/core/test_rotation.cpp
   LIBS freeflight::core)
+
+freeflight_unit_test(unit_dynamics
+  SOURCES unit/dynamics/test_rigid_body.cpp
+  LIBS freeflight::dynamics)
+
+freeflight_unit_test(unit_kinematics
+  SOURCES unit/kinematics/test_kinematics.cpp
+  LIBS freeflight::kinematics)
 
 freeflight_unit_test(unit_config
   SOURCES unit/config/test_loader.cpp unit/config/test_cases.cpp unit/config/test_derived.cpp

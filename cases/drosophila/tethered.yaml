@@ -22,7 +22,7 @@ flier:                          # paper Table 2 (c_m, R, f, M from Hedrick et al
   mass: 0.96e-6                 # kg, whole flier
   inertia: [7.08e-14, 1.12e-12, 1.10e-12]   # kg m^2, about x' (roll), y' (pitch), z' (yaw)
   gravity: 9.80665              # m/s^2
-  # Right hinge relative to the CM in body axes (x' forward, y' left, z' up): FLUSI's Maeda comparison
+  # Right hinge relative to the body's own CM, body axes (x' forward, y' left, z' up): FLUSI's Maeda comparison
   # (-0.07, -0.215, 0.115) wing lengths of 2.47 mm. Not confirmed as Maeda's own values.
   hinge: [-1.729e-4, -5.3105e-4, 2.8405e-4]  # m
 
@@ -33,7 +33,8 @@ kinematics:
     positional: {a: [0.22700, 1.24020, 0.03610, -0.00360], b: [0.0, 0.08880, -0.07000, 0.01250]}
     elevation:  {a: [0.16125, 0.06750, 0.14500, 0.00540], b: [0.0, 0.03670, 0.06840, -0.03390]}
     feathering: {a: [-0.00864, -0.04890, -0.02056, 0.19649], b: [0.0, -1.17586, -0.01216, -0.17590]}
-  phase_shift_cycles: 0.1       # each cycle begins at the end of the upstroke
+  phase_shift_cycles: 0.0       # this set already begins each cycle at the end of the upstroke (the
+                                # positional maximum, t/T = 0.999): the paper's 0.1-cycle shift is built in
   blend_cycles: 0.05            # tanh blending time between cycles, in periods
   schedule:                     # paper Table 3, degrees
     - {cycles: [1, 5], amplitude: 132.5, mean_positional: 8.0, aspa: 50.0}

@@ -10,32 +10,46 @@ namespace freeflight::app {
 
 std::string version_text() { return fmt::format("freeflight {} (git {})", kVersion, kGitHash); }
 
+namespace {
+
+/// Options shared by the run and the subcommands.
+void add_case_options(CLI::App& app, CliOptions& o) {
+  app.add_option("case", o.case_file, "Case file (YAML); keys are documented in docs/case-reference.md")
+      ->type_name("CASE.yaml");
+  app.add_option("--set", o.sets,
+                 "Override a case value, YAML syntax for the value (repeatable), e.g. --set time.steps=20 "
+                 "--set flier.inertia=[1,2,3]")
+      ->type_name("KEY.PATH=VALUE")
+      ->allow_extra_args(false);
+  app.add_option("--output", o.output, "Output folder (overrides output.directory)")->type_name("DIR");
+  app.add_flag("-q,--quiet", o.quiet, "Print warnings and errors only");
+  app.add_option("--log-level", o.log_level, std::string("Log level: ") + core::kLogLevels)
+      ->type_name("LEVEL")
+      ->capture_default_str();
+}
+
+}  // namespace
+
 std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
   CLI::App cli{
       "freeflight: 6-DOF free-flight simulation of insect flapping flight (overset pseudo-compressibility "
       "Navier-Stokes coupled to quaternion rigid-body dynamics).\n\n"
       "Usage: mpirun -n N freeflight CASE.yaml [options]\n"
+      "       freeflight kinematics CASE.yaml [options]   (wing kinematics to OUTPUT/kinematics.csv)\n"
       "Exit codes: 0 done, 1 internal error, 2 bad input, 3 diverged, 4 I/O failure.",
       "freeflight"};
-  cli.add_option("case", o.case_file, "Case file (YAML); keys are documented in docs/case-reference.md")
-      ->type_name("CASE.yaml");
+  add_case_options(cli, o);
   cli.add_flag("--dry-run", o.dry_run,
                "Parse and validate the case, print derived quantities and a memory estimate, write "
                "OUTPUT/case.resolved.yaml, and exit");
-  cli.add_option("--set", o.sets,
-                 "Override a case value, YAML syntax for the value (repeatable), e.g. --set time.steps=20 "
-                 "--set flier.inertia=[1,2,3]")
-      ->type_name("KEY.PATH=VALUE")
-      ->allow_extra_args(false);
-  cli.add_option("--output", o.output, "Output folder (overrides output.directory)")->type_name("DIR");
   cli.add_option("--restart", o.restart, "Continue from an HDF5 snapshot")->type_name("FILE");
-  cli.add_flag("-q,--quiet", o.quiet, "Print warnings and errors only");
-  cli.add_option("--log-level", o.log_level, std::string("Log level: ") + core::kLogLevels)
-      ->type_name("LEVEL")
-      ->capture_default_str();
   cli.add_flag("--print-case-reference", o.print_case_reference,
                "Print the reference of every case key (Markdown) and exit");
   cli.set_version_flag("--version", version_text(), "Print the version and git hash, and exit");
+  CLI::App* kin = cli.add_subcommand(
+      "kinematics", "Write the wing angles of both wings, their rates and the body-oscillation offset over the "
+                    "scheduled cycles to OUTPUT/kinematics.csv (flier cases); plot with scripts/plot_kinematics.py");
+  add_case_options(*kin, o);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -51,6 +65,7 @@ std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
     fmt::print(stderr, "freeflight: error: {}\nRun 'freeflight --help' for the options.\n", e.what());
     return 2;
   }
+  if (kin->parsed()) o.command = "kinematics";
   if (o.case_file.empty() && !o.print_case_reference) {
     fmt::print(stderr, "freeflight: error: no case file given\nUsage: freeflight CASE.yaml [options]; "
                        "'freeflight --help' lists the options.\n");

@@ -1,4 +1,5 @@
 #include "freeflight/app/driver.hpp"
+#include "freeflight/app/runs.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -125,9 +126,21 @@ int run(const CliOptions& options) {
     log.info("dry run: the case is valid; nothing was solved");
     return 0;
   }
-
+  if (options.command == "kinematics") {
+    if (cfg.case_.type != "flier") {
+      throw core::InputError(fmt::format("freeflight kinematics needs a flier case; '{}' is a '{}' case",
+                                         options.case_file, cfg.case_.type));
+    }
+    return export_kinematics(cfg, derived, out_dir);
+  }
+  const bool no_fluid = cfg.dynamics && cfg.dynamics->aerodynamics != "cfd";
+  if (cfg.case_.type == "rigid_body" || (cfg.case_.type == "flier" && no_fluid)) {
+    return run_without_fluid(cfg, derived, out_dir);
+  }
   throw core::InputError(fmt::format(
-      "running '{}' cases is not implemented yet in freeflight {} (this version validates cases: use --dry-run)",
+      "running '{}' cases with the flow solver is not implemented yet in freeflight {} (this version runs "
+      "rigid_body cases, fliers with dynamics.aerodynamics none or constant, and `freeflight kinematics`; "
+      "--dry-run validates any case)",
       cfg.case_.type, kVersion));
 }
 

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
+#include <vector>
 #include <fstream>
 #include <sstream>
 
@@ -170,6 +172,118 @@ TEST(Cli, UnwritableOutputIsAnIoError) {
   const Result r = run(kTethered + " --dry-run --output " + (dir / "a_file").string());
   EXPECT_EQ(r.code, 4) << r.output;
   EXPECT_TRUE(contains(r, "exists and is not a folder")) << r.output;
+}
+
+namespace {
+/// Rows of a timeseries/kinematics CSV: the '#' units line, the header, then numbers ("" -> NaN).
+struct Csv {
+  std::string units;
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  double at(std::size_t row, const std::string& col) const {
+    const auto it = std::find(header.begin(), header.end(), col);
+    return rows.at(row).at(static_cast<std::size_t>(it - header.begin()));
+  }
+};
+Csv read_csv(const fs::path& p) {
+  Csv c;
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, c.units);
+  std::getline(in, line);
+  std::stringstream h(line);
+  for (std::string f; std::getline(h, f, ',');) c.header.push_back(f);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream r(line);
+    for (std::string f; std::getline(r, f, ',');) row.push_back(f.empty() ? std::nan("") : std::stod(f));
+    if (line.back() == ',') row.push_back(std::nan(""));
+    c.rows.push_back(row);
+  }
+  return c;
+}
+const std::string kCases = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/";
+}  // namespace
+
+TEST(Cli, TorqueFreeCaseRunsWithEveryKnobSettable) {
+  const fs::path out = scratch("torque_free");
+  const Result r = run(kCases + "verification/rigid_body_torque_free.yaml --output " + out.string() +
+                       " --set 'flier.inertia=[1, 2, 3]' --set 'dynamics.initial.angular_velocity=[0.1, 1.0, 0.0]'"
+                       " --set dynamics.initial.pitch_deg=10 --set time.dt=0.005 --set dynamics.substeps=2"
+                       " --set time.end=60 --set output.timeseries_every_steps=1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r, "progress=100.0%")) << r.output;
+  EXPECT_TRUE(contains(r, "timing phase=dynamics")) << r.output;
+  const Csv c = read_csv(out / "timeseries.csv");
+  const std::vector<std::string> expected{"step", "t", "t_over_T", "X", "Y", "Z", "Vx", "Vy", "Vz",
+                                          "e0", "e1", "e2", "e3", "Wx", "Wy", "Wz", "pitch_deg", "roll_deg",
+                                          "yaw_deg", "Fx", "Fy", "Fz", "Nx", "Ny", "Nz"};
+  EXPECT_EQ(c.header, expected);
+  EXPECT_NE(c.units.find("[m/s]"), std::string::npos);
+  ASSERT_EQ(c.rows.size(), 12001u);  // step 0 and 12000 steps
+  EXPECT_TRUE(std::isnan(c.at(0, "t_over_T")));  // no wingbeat
+  EXPECT_NEAR(c.at(0, "pitch_deg"), 10.0, 1e-12);
+  // The spin about y' flips: Wy changes sign within the 60 s (the period is 25.5 s).
+  double lo = 1e9, hi = -1e9, e = 0.0;
+  for (std::size_t i = 0; i < c.rows.size(); ++i) {
+    lo = std::min(lo, c.at(i, "Wy")), hi = std::max(hi, c.at(i, "Wy"));
+    const double wx = c.at(i, "Wx"), wy = c.at(i, "Wy"), wz = c.at(i, "Wz");
+    const double energy = 0.5 * (wx * wx + 2 * wy * wy + 3 * wz * wz);
+    if (i == 0) e = energy;
+    EXPECT_NEAR(energy, e, 1e-12 * e);
+  }
+  EXPECT_LT(lo, -0.9);
+  EXPECT_GT(hi, 0.9);
+}
+
+TEST(Cli, FreeFallCaseMatchesTheParabola) {
+  const fs::path out = scratch("free_fall");
+  const Result r = run(kCases + "verification/free_fall.yaml --output " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Csv c = read_csv(out / "timeseries.csv");
+  ASSERT_EQ(c.rows.size(), 501u);
+  for (std::size_t i = 0; i < c.rows.size(); i += 50) {
+    const double t = c.at(i, "t");
+    EXPECT_NEAR(c.at(i, "X"), 0.1 * t, 1e-15);
+    EXPECT_NEAR(c.at(i, "Z"), 0.02 - 0.5 * 9.80665 * t * t, 1e-15);
+    EXPECT_NEAR(c.at(i, "Vz"), -9.80665 * t, 1e-13);
+    EXPECT_NEAR(c.at(i, "pitch_deg"), 45.0, 1e-12);
+  }
+}
+
+TEST(Cli, FlierWithoutFluidIsHeldWhileTetheredThenFalls) {
+  const fs::path out = scratch("flier_no_fluid");
+  const Result r = run(kCases + "drosophila/case1.yaml --output " + out.string() +
+                       " --set dynamics.aerodynamics=none --set time.steps_per_cycle=20");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r, "phase=tethered mode=tethered")) << r.output;
+  EXPECT_TRUE(contains(r, "phase=free mode=free from t/T=5")) << r.output;
+  const Csv c = read_csv(out / "timeseries.csv");
+  ASSERT_EQ(c.rows.size(), 241u);  // 12 cycles of 20 steps
+  EXPECT_EQ(c.at(100, "Z"), 0.0);  // t/T = 5: still where it was tethered
+  EXPECT_NEAR(c.at(100, "t_over_T"), 5.0, 1e-12);
+  const double T = 1.0 / 218.0, t = 7.0 * T;  // seven free cycles of free fall
+  EXPECT_NEAR(c.at(240, "Z"), -0.5 * 9.80665 * t * t, 1e-15);
+  EXPECT_NEAR(c.at(240, "pitch_deg"), 50.0, 1e-12);
+}
+
+TEST(Cli, KinematicsExportCoversTheSchedule) {
+  const fs::path out = scratch("kinematics");
+  const Result r = run("kinematics " + kCases + "drosophila/case2.yaml --output " + out.string() +
+                       " --set time.steps_per_cycle=100");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Csv c = read_csv(out / "kinematics.csv");
+  ASSERT_EQ(c.rows.size(), 1201u);  // 12 cycles of 100 samples, and the end point
+  EXPECT_NEAR(c.at(1200, "t_over_T"), 12.0, 1e-12);
+  EXPECT_NEAR(c.at(250, "aspa_deg"), 50.0, 1e-9);   // cycle 3
+  EXPECT_NEAR(c.at(550, "aspa_deg"), 62.0, 1e-6);   // cycle 6, mid-cycle
+  EXPECT_NEAR(c.at(950, "amplitude_deg"), 136.5, 1e-6);
+  for (std::size_t i = 0; i < c.rows.size(); i += 37) {
+    EXPECT_EQ(c.at(i, "left_positional_deg"), c.at(i, "right_positional_deg"));
+  }
+  const Result bad = run("kinematics " + kCases + "verification/free_fall.yaml --output " + out.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad, "needs a flier case")) << bad.output;
 }
 
 TEST(Cli, WhatThisVersionCannotRunIsSaidPlainly) {

@@ -300,12 +300,15 @@ struct FlierConfig {
     v("gravity", gravity, "m/s^2", Rule::nonnegative(), "Gravitational acceleration, along -z global.");
     v("body_mass", body_mass, "kg", Rule::positive(),
       "Body mass m_b for the body oscillation (unset: from uniform density over body and wing solids).");
-    v("wing_mass", wing_mass, "kg", Rule::positive(), "Mass m_w of one wing (unset: as body_mass).");
+    v("wing_mass", wing_mass, "kg", Rule::positive(),
+      "Mass m_w of one wing (unset with body_mass given: (M - m_b) / 2; must satisfy m_b + 2 m_w = M).");
     v("body_oscillation", body_oscillation, "", Rule::any(),
-      "Simplified body oscillation: the body is offset by -(m_w/m_b) * (wing CM offset) in x'z'.");
+      "Simplified body oscillation (paper eqs. 18-20): the body is offset from the flier CM by "
+      "-(2 m_w / M) times the x'z' part of a wing CM's position relative to the body, so the CM stays put.");
     v("hinge", hinge, "m", Rule::any(),
-      "Right-wing hinge relative to the flier CM in body axes (x' forward, y' left, z' up: the right wing has "
-      "y' < 0); the left hinge mirrors it about the x'z' plane.");
+      "Right-wing hinge relative to the body's reference point (its own CM, which the body oscillation moves "
+      "about the flier CM), body axes x' forward, y' left, z' up: the right wing has y' < 0; the left hinge "
+      "mirrors it about the x'z' plane.");
   }
 };
 
@@ -384,7 +387,7 @@ struct KinematicsConfig {
   std::string waveform = "fourier";
   FourierKinematics fourier;
   std::optional<BermanWangKinematics> berman_wang;
-  double phase_shift_cycles = 0.1;
+  double phase_shift_cycles = 0.0;
   double blend_cycles = 0.05;
   std::vector<ScheduleEntry> schedule;
 
@@ -395,7 +398,8 @@ struct KinematicsConfig {
     v("fourier", fourier, "", Rule::any(), "Base waveforms of the `fourier` family.");
     v("berman_wang", berman_wang, "", Rule::any(), "Parameters of the `berman_wang` family.");
     v("phase_shift_cycles", phase_shift_cycles, "T", Rule::half_open(0.0, 1.0),
-      "Phase shift of the base waveform, so each cycle starts at the end of the upstroke (paper: 0.1).");
+      "The base waveform is evaluated at phase t/T + this, so that each cycle starts at the end of the upstroke. "
+      "The paper shifts its base data by 0.1; Maeda's Fourier set (the default) already starts there, so 0.");
     v("blend_cycles", blend_cycles, "T", Rule::positive(),
       "Time constant tau_s of the tanh blend between the parameters of consecutive cycles.");
     v("schedule", schedule, "", Rule::any().sizes(1, 100000).must(),

@@ -1,0 +1,30 @@
+// From a validated case to the solver objects: SI quantities, radians, the module parameter structs.
+// The one place where case keys become physics inputs.
+#pragma once
+
+#include "freeflight/config/case_config.hpp"
+#include "freeflight/config/derived.hpp"
+#include "freeflight/dynamics/rigid_body.hpp"
+#include "freeflight/kinematics/pose.hpp"
+
+namespace freeflight::app {
+
+/// The rigid body of a flier or rigid_body case (inertia tensor or principal moments, gravity -z).
+dynamics::RigidBody make_rigid_body(const config::CaseConfig& c);
+
+/// The initial state of dynamics.initial (attitude converted to a quaternion), frozen DOFs applied.
+dynamics::RigidState make_initial_state(const config::CaseConfig& c, const dynamics::RigidBody& body);
+
+/// Wrench mode of dynamics.wrench_interpolation.
+dynamics::WrenchMode make_wrench_mode(const config::CaseConfig& c);
+
+/// Scheduled wing kinematics and flier geometry of a flier case.
+kinematics::FlierPose make_flier_pose(const config::CaseConfig& c, const config::Derived& d);
+
+/// The wing length unit L_w (m) that scales the planform so that its tip lies at flier.wing_length.
+double planform_unit(const config::CaseConfig& c);
+
+/// 2 m_w / M: the wing mass fraction of the body oscillation (0 when it is off).
+double wing_mass_fraction(const config::CaseConfig& c);
+
+}  // namespace freeflight::app

@@ -1,0 +1,37 @@
+// The fruit-fly shapes of Maeda & Liu as FLUSI describes them (method.md D.2, D.3), in units of the
+// wing length L_w (hinge to tip): the wing planform outline with its area and centroid, and the body
+// volume. Used for the wing CM, the body/wing mass split and (later) the grid generators.
+#pragma once
+
+#include <vector>
+
+namespace freeflight::kinematics {
+
+/// Maeda & Liu's wing planform: a polar Fourier outline about (xc, yc) in the wing plane
+/// (x_w chordwise, leading edge at +x_w; y_w spanwise from the hinge at y_w = 0 to the tip near 1).
+class MaedaPlanform {
+ public:
+  MaedaPlanform();
+  /// Distance from the centre to the outline at polar angle `theta` (rad, measured from +x_w).
+  double radius(double theta) const;
+  /// Outline point at polar angle `theta`: {x_w, y_w}.
+  std::vector<double> point(double theta) const;
+  /// Area (L_w^2), by the polar integral 1/2 int r^2 dtheta.
+  double area() const;
+  /// Centroid {x_w, y_w} (L_w): the CM of a uniform thin wing.
+  std::vector<double> centroid() const;
+  /// Largest y_w of the outline (the tip; 0.999 for Maeda's shape).
+  double tip() const;
+  double xc() const { return m_xc; }
+  double yc() const { return m_yc; }
+
+ private:
+  double m_xc, m_yc, m_a0;
+  std::vector<double> m_a, m_b;
+};
+
+/// Volume of Maeda's fruit-fly body (trunk of circular sections along the arc centreline, plus the head
+/// ellipsoid, their overlap neglected), in L_w^3.
+double maeda_body_volume();
+
+}  // namespace freeflight::kinematics

@@ -1,0 +1,103 @@
+#include "freeflight/app/setup.hpp"
+
+#include <numbers>
+
+#include "freeflight/kinematics/geometry.hpp"
+
+namespace freeflight::app {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+using core::Mat3;
+using core::Vec3;
+
+Vec3 vec(const config::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+kinematics::FourierCoefficients series(const config::FourierSeries& s) { return {s.a, s.b}; }
+
+/// Wing thickness of the first wing block, in L_w (the uniform-density mass split needs a volume).
+double wing_thickness(const config::CaseConfig& c) {
+  if (c.grid) {
+    for (const auto& b : c.grid->blocks) {
+      if (b.wing) return b.wing->thickness;
+    }
+  }
+  return config::WingGenerator{}.thickness;
+}
+}  // namespace
+
+dynamics::RigidBody make_rigid_body(const config::CaseConfig& c) {
+  const config::FlierConfig& f = *c.flier;
+  Mat3 J = vec(f.inertia).asDiagonal();
+  if (f.inertia_tensor) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) J(i, j) = (*f.inertia_tensor)[i][j];
+  }
+  dynamics::FrozenDofs frozen;
+  const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (const auto& dof : c.dynamics->frozen) {
+    for (int i = 0; i < 6; ++i) {
+      if (dof == names[i]) (i < 3 ? frozen.translation[i] : frozen.rotation[i - 3]) = true;
+    }
+  }
+  return dynamics::RigidBody(f.mass, J, Vec3(0.0, 0.0, -f.gravity), frozen);
+}
+
+dynamics::RigidState make_initial_state(const config::CaseConfig& c, const dynamics::RigidBody& body) {
+  const config::InitialState& i = c.dynamics->initial;
+  dynamics::RigidState s;
+  s.x_G = vec(i.position);
+  s.v_G = vec(i.velocity);
+  s.e = core::quaternion_from_matrix(
+      core::matrix_from_attitude({i.yaw_deg * kDeg, i.pitch_deg * kDeg, i.roll_deg * kDeg}));
+  s.w_B = vec(i.angular_velocity);
+  return body.apply_frozen(s);
+}
+
+dynamics::WrenchMode make_wrench_mode(const config::CaseConfig& c) {
+  return c.dynamics->wrench_interpolation == "linear" ? dynamics::WrenchMode::kLinear : dynamics::WrenchMode::kHold;
+}
+
+double planform_unit(const config::CaseConfig& c) {
+  static const double tip = kinematics::MaedaPlanform().tip();
+  return *c.flier->wing_length / tip;
+}
+
+double wing_mass_fraction(const config::CaseConfig& c) {
+  const config::FlierConfig& f = *c.flier;
+  if (!f.body_oscillation) return 0.0;
+  if (f.body_mass) return (f.mass - *f.body_mass) / f.mass;  // 2 m_w = M - m_b
+  // Uniform density over the solids (the paper): volumes of the body and of one thin wing, in L_w^3.
+  const double v_wing = kinematics::MaedaPlanform().area() * wing_thickness(c);
+  const double v_body = kinematics::maeda_body_volume();
+  return 2.0 * v_wing / (v_body + 2.0 * v_wing);
+}
+
+kinematics::FlierPose make_flier_pose(const config::CaseConfig& c, const config::Derived& d) {
+  const config::KinematicsConfig& k = *c.kinematics;
+  std::shared_ptr<const kinematics::Waveform> base;
+  if (k.waveform == "berman_wang") {
+    const auto& b = *k.berman_wang;
+    base = std::make_shared<kinematics::BermanWangWaveform>(kinematics::BermanWangParameters{
+        b.phi_m * kDeg, b.phi_k, b.phi_0 * kDeg, b.phi_phase * kDeg, b.theta_m * kDeg, b.theta_phase * kDeg,
+        b.theta_0 * kDeg, static_cast<int>(b.theta_n), b.eta_m * kDeg, b.eta_c, b.eta_phase * kDeg, b.eta_0 * kDeg});
+  } else {
+    base = std::make_shared<kinematics::FourierWaveform>(series(k.fourier.positional), series(k.fourier.elevation),
+                                                         series(k.fourier.feathering));
+  }
+  std::vector<kinematics::ScheduleRow> rows;
+  for (const auto& r : k.schedule) {
+    rows.push_back({static_cast<int>(r.cycles[0]), static_cast<int>(r.cycles[1]), r.amplitude * kDeg,
+                    r.mean_positional * kDeg, r.aspa * kDeg});
+  }
+  kinematics::Schedule schedule(std::move(rows), d.period, k.blend_cycles * d.period);
+  kinematics::WingKinematics kin(base, std::move(schedule), d.period, k.phase_shift_cycles);
+  const auto centroid = kinematics::MaedaPlanform().centroid();
+  const double L = planform_unit(c);
+  kinematics::FlierGeometry geo;
+  geo.hinge_right = vec(c.flier->hinge);
+  geo.wing_cm = Vec3(centroid[0] * L, centroid[1] * L, 0.0);
+  geo.wing_mass_fraction = wing_mass_fraction(c);
+  return kinematics::FlierPose(std::move(kin), geo);
+}
+
+}  // namespace freeflight::app

@@ -1,0 +1,265 @@
+// Wing kinematics and poses: the base set's known extremes, analytic rates against finite
+// differences, continuity across the schedule changes of Table 3 Case 2, mirror symmetry, body
+// oscillation, and the Maeda planform.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include "freeflight/kinematics/geometry.hpp"
+#include "freeflight/kinematics/pose.hpp"
+
+using namespace freeflight;
+using namespace freeflight::kinematics;
+using core::Mat3;
+using core::Vec3;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kT = 1.0 / 218.0;  // the paper's wingbeat period, s
+
+std::shared_ptr<const Waveform> maeda() {
+  return std::make_shared<FourierWaveform>(
+      FourierCoefficients{{0.22700, 1.24020, 0.03610, -0.00360}, {0.0, 0.08880, -0.07000, 0.01250}},
+      FourierCoefficients{{0.16125, 0.06750, 0.14500, 0.00540}, {0.0, 0.03670, 0.06840, -0.03390}},
+      FourierCoefficients{{-0.00864, -0.04890, -0.02056, 0.19649}, {0.0, -1.17586, -0.01216, -0.17590}});
+}
+
+/// Table 3, Case 2 (degrees converted to radians).
+std::vector<ScheduleRow> case2_rows() {
+  return {{1, 5, 132.5 * kDeg, 8.0 * kDeg, 50.0 * kDeg},
+          {6, 6, 137.5 * kDeg, 11.7 * kDeg, 62.0 * kDeg},
+          {7, 7, 144.0 * kDeg, 6.5 * kDeg, 50.0 * kDeg},
+          {8, 8, 134.3 * kDeg, 7.6 * kDeg, 47.0 * kDeg},
+          {9, 12, 136.5 * kDeg, 8.0 * kDeg, 47.0 * kDeg}};
+}
+
+WingKinematics case2_kinematics(double shift = 0.0) {
+  return WingKinematics(maeda(), Schedule(case2_rows(), kT, 0.05 * kT), kT, shift);
+}
+
+FlierGeometry geometry() {
+  FlierGeometry g;
+  g.hinge_right = Vec3(-1.729e-4, -5.3105e-4, 2.8405e-4);
+  g.wing_cm = Vec3(-0.05e-3, 1.3e-3, 0.0);
+  g.wing_mass_fraction = 0.15;
+  return g;
+}
+
+/// Angular velocity (parent components) of a rotation R(t) by central differences: [w]x = R_dot R^T.
+Vec3 fd_omega(const std::function<Mat3(double)>& R, double t, double h) {
+  const Mat3 W = (R(t + h) - R(t - h)) / (2.0 * h) * R(t).transpose();
+  return Vec3(0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1)));
+}
+}  // namespace
+
+TEST(Waveform, MaedaBaseSetHasItsKnownExtremes) {
+  const auto w = maeda();
+  const AngleStats pos = angle_stats(*w, 0), elev = angle_stats(*w, 1), feath = angle_stats(*w, 2);
+  // method.md C.1 (derived from the coefficients on 2000 points): 143.5 deg peak to peak, mean 13.0 deg.
+  EXPECT_NEAR(pos.peak_to_peak() / kDeg, 143.5, 0.05);
+  EXPECT_NEAR(pos.mean / kDeg, 13.0, 0.05);
+  EXPECT_NEAR(pos.max / kDeg, 85.9, 0.05);
+  EXPECT_NEAR(pos.min / kDeg, -57.6, 0.05);
+  EXPECT_NEAR(pos.s_min, 0.536, 0.002);
+  EXPECT_NEAR(elev.max / kDeg, 21.9, 0.05);
+  EXPECT_NEAR(elev.min / kDeg, -3.3, 0.05);
+  EXPECT_NEAR(feath.max / kDeg, 70.5, 0.05);
+  EXPECT_NEAR(feath.min / kDeg, -71.5, 0.05);
+}
+
+TEST(Waveform, AnalyticDerivativesMatchFiniteDifferences) {
+  const BermanWangWaveform bw({71.2 * kDeg, 0.6, 13 * kDeg, 85.9 * kDeg, 9.2 * kDeg, -25.3 * kDeg, 9.2 * kDeg, 2,
+                               58.9 * kDeg, 1.79, -1.6 * kDeg, -0.5 * kDeg});
+  const auto f = maeda();
+  for (const Waveform* w : {static_cast<const Waveform*>(f.get()), static_cast<const Waveform*>(&bw)}) {
+    for (double s : {0.0, 0.13, 0.5, 0.77}) {
+      const double h = 1e-5;
+      for (int k = 0; k < 3; ++k) {
+        const Sample c = component(w->at(s), k);
+        const double d1 = (component(w->at(s + h), k).value - component(w->at(s - h), k).value) / (2 * h);
+        const double d2 = (component(w->at(s + h), k).d1 - component(w->at(s - h), k).d1) / (2 * h);
+        EXPECT_NEAR(c.d1, d1, 1e-6 * (1 + std::abs(d1)));
+        EXPECT_NEAR(c.d2, d2, 1e-5 * (1 + std::abs(d2)));
+      }
+    }
+  }
+}
+
+TEST(WingKinematics, ScheduledAmplitudeAndMeanAreImposed) {
+  const WingKinematics kin = case2_kinematics();
+  // Cycle 10 (row 9-12) is far from any change: its positional angle spans Phi about the mean.
+  double lo = 1e9, hi = -1e9, sum = 0;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const double v = kin.at((9.0 + (i + 0.5) / n) * kT).positional.value;
+    lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
+  }
+  EXPECT_NEAR((hi - lo) / kDeg, 136.5, 0.01);
+  EXPECT_NEAR(sum / n / kDeg, 8.0, 1e-6);
+  EXPECT_NEAR(kin.at(9.5 * kT).aspa.value / kDeg, 47.0, 1e-9);
+  EXPECT_NEAR(kin.at(2.5 * kT).aspa.value / kDeg, 50.0, 1e-9);
+}
+
+TEST(WingKinematics, PhaseShiftMovesTheBaseWaveform) {
+  const WingKinematics shifted = case2_kinematics(0.1), plain = case2_kinematics(0.0);
+  for (double c : {0.0, 0.3, 2.71}) {
+    EXPECT_NEAR(shifted.at(c * kT).elevation.value, plain.at((c + 0.1) * kT).elevation.value, 1e-12);
+    EXPECT_NEAR(shifted.at(c * kT).feathering.d1, plain.at((c + 0.1) * kT).feathering.d1, 1e-6);
+  }
+  // The shipped coefficient set already starts each cycle at the end of the upstroke (the positional
+  // maximum), i.e. the paper's 0.1-cycle shift is built into it: with no further shift every cycle
+  // begins within 0.002 T of that reversal.
+  EXPECT_NEAR(angle_stats(*maeda(), 0).s_max, 1.0, 0.002);
+}
+
+TEST(WingKinematics, AnglesAndRatesAreContinuousAcrossEveryScheduleChange) {
+  const WingKinematics kin = case2_kinematics();
+  const auto boundaries = kin.schedule().boundaries();
+  ASSERT_EQ(boundaries.size(), 4u);
+  for (double tb : boundaries) {
+    // A jump would leave a difference across the boundary that does not shrink with the gap; a
+    // continuous function's difference shrinks in proportion to it.
+    auto gap = [&](double eps) {
+      const WingAngles a = kin.at(tb - eps), b = kin.at(tb + eps);
+      std::array<double, 9> d{};
+      int i = 0;
+      for (auto [x, y] : {std::pair{a.positional, b.positional}, {a.aspa, b.aspa}, {a.elevation, b.elevation}}) {
+        d[i++] = std::abs(x.value - y.value);
+        d[i++] = std::abs(x.d1 - y.d1) * kT;
+        d[i++] = std::abs(x.d2 - y.d2) * kT * kT;
+      }
+      return d;
+    };
+    const auto wide = gap(1e-5 * kT), narrow = gap(1e-7 * kT);
+    for (int i = 0; i < 9; ++i) EXPECT_LE(narrow[i], wide[i] / 50.0 + 1e-9) << "quantity " << i << " at " << tb / kT;
+    // The blend really goes from one row to the next within a few tau.
+    const Parameters before = kin.schedule().at(tb - 0.3 * kT), after = kin.schedule().at(tb + 0.3 * kT);
+    EXPECT_GT(std::abs(after.aspa.value - before.aspa.value) + std::abs(after.amplitude.value - before.amplitude.value),
+              1e-3);
+  }
+  // And the analytic rates of the blended parameters match finite differences inside a blend.
+  const double t = boundaries[0] + 0.01 * kT, h = 1e-6 * kT;
+  const Parameters p = kin.schedule().at(t);
+  EXPECT_NEAR(p.aspa.d1, (kin.schedule().at(t + h).aspa.value - kin.schedule().at(t - h).aspa.value) / (2 * h),
+              1e-6 * std::abs(p.aspa.d1));
+  const WingAngles w = kin.at(t);
+  EXPECT_NEAR(w.positional.d1, (kin.at(t + h).positional.value - kin.at(t - h).positional.value) / (2 * h),
+              1e-6 * std::abs(w.positional.d1));
+  EXPECT_NEAR(w.positional.d2, (kin.at(t + h).positional.d1 - kin.at(t - h).positional.d1) / (2 * h),
+              1e-5 * std::abs(w.positional.d2));
+}
+
+TEST(Pose, WingAngularVelocityMatchesFiniteDifferenceOfTheRotation) {
+  const FlierPose pose(case2_kinematics(), geometry());
+  // During a blend (ASPA changing) and inside a steady cycle.
+  for (double c : {5.003, 5.3, 7.97, 10.42}) {
+    const double t = c * kT, h = 1e-5 * kT;
+    const FlierLocalPose l = pose.local(t);
+    for (bool left : {false, true}) {
+      auto R = [&](double tt) { return left ? pose.local(tt).left_wing.R : pose.local(tt).right_wing.R; };
+      const FrameMotion& f = left ? l.left_wing : l.right_wing;
+      const Vec3 w_fd = fd_omega(R, t, h);
+      EXPECT_LT((f.w - w_fd).norm(), 1e-7 * f.w.norm()) << "c=" << c << " left=" << left;
+      auto W = [&](double tt) { return left ? pose.local(tt).left_wing.w : pose.local(tt).right_wing.w; };
+      const Vec3 alpha_fd = (W(t + h) - W(t - h)) / (2 * h);
+      EXPECT_LT((f.alpha - alpha_fd).norm(), 1e-6 * f.alpha.norm()) << "c=" << c << " left=" << left;
+    }
+  }
+}
+
+TEST(Pose, PointVelocityAndAccelerationInTheGroundFrame) {
+  const FlierPose pose(case2_kinematics(), geometry());
+  // The CM frame translates, accelerates and tumbles; check a wing-tip point against finite differences.
+  auto cm = [](double t) {
+    FrameMotion f;
+    const double a = 3.0 * t, da = 3.0;
+    f.R = core::rot_z(0.4 + a) * core::rot_y(-0.8);
+    f.p = Vec3(0.1 * t, 0.02 * t * t, -0.3 * t);
+    f.v = Vec3(0.1, 0.04 * t, -0.3);
+    f.a = Vec3(0.0, 0.04, 0.0);
+    f.w = Vec3(0.0, 0.0, da);
+    f.alpha = Vec3::Zero();
+    return f;
+  };
+  const Vec3 tip(0.0, 2.3e-3, 0.0);
+  const double t = 6.21 * kT, h = 1e-5 * kT;
+  auto x = [&](double tt) { return point_motion(pose.global(tt, cm(tt)).right_wing, tip).x; };
+  auto v = [&](double tt) { return point_motion(pose.global(tt, cm(tt)).right_wing, tip).v; };
+  const PointMotion m = point_motion(pose.global(t, cm(t)).right_wing, tip);
+  const Vec3 v_fd = (x(t + h) - x(t - h)) / (2 * h), a_fd = (v(t + h) - v(t - h)) / (2 * h);
+  EXPECT_LT((m.v - v_fd).norm(), 1e-7 * m.v.norm());
+  EXPECT_LT((m.a - a_fd).norm(), 1e-6 * m.a.norm());
+  // The body too (it oscillates).
+  auto xb = [&](double tt) { return point_motion(pose.global(tt, cm(tt)).body, Vec3(1e-3, 0, 0)).x; };
+  const PointMotion mb = point_motion(pose.global(t, cm(t)).body, Vec3(1e-3, 0, 0));
+  EXPECT_LT((mb.v - (xb(t + h) - xb(t - h)) / (2 * h)).norm(), 1e-7 * mb.v.norm());
+}
+
+TEST(Pose, LeftWingMirrorsTheRightAboutTheXZPlane) {
+  const FlierPose pose(case2_kinematics(), geometry());
+  const Mat3 M = Vec3(1, -1, 1).asDiagonal();
+  for (double c : {0.2, 6.6}) {
+    const FlierLocalPose l = pose.local(c * kT);
+    for (const Vec3& p : {Vec3(0.3e-3, 1.5e-3, 0.0), Vec3(-0.2e-3, 2.2e-3, 1e-5)}) {
+      const Vec3 right = point_motion(l.right_wing, p).x;
+      const Vec3 left = point_motion(l.left_wing, M * p).x;
+      EXPECT_LT((left - M * right).norm(), 1e-15);
+    }
+    EXPECT_GT(point_motion(l.left_wing, M * Vec3(0, 2e-3, 0)).x.y(), 0.0);  // the left wing is on +y'
+  }
+}
+
+TEST(Pose, WingConventionsOfDocsFrames) {
+  // Zero angles, ASPA 0: span along -y' (right wing), chord leading edge along +z', hinge as given.
+  const WingAngles zero{};
+  const FrameMotion f = wing_in_stroke_plane(zero);
+  EXPECT_LT((f.R * Vec3::UnitY() - Vec3(0, -1, 0)).norm(), 1e-15);
+  EXPECT_LT((f.R * Vec3::UnitX() - Vec3(0, 0, 1)).norm(), 1e-15);
+  // Positive positional angle moves the right tip back (-x), positive elevation moves it up.
+  WingAngles a{};
+  a.positional.value = 0.3;
+  EXPECT_LT((wing_in_stroke_plane(a).R * Vec3::UnitY()).x(), 0.0);
+  a = {};
+  a.elevation.value = 0.3;
+  EXPECT_GT((wing_in_stroke_plane(a).R * Vec3::UnitY()).z(), 0.0);
+  // Negative feathering (downstroke) tilts the leading edge forward (+x).
+  a = {};
+  a.feathering.value = -0.5;
+  EXPECT_GT((wing_in_stroke_plane(a).R * Vec3::UnitX()).x(), 0.0);
+}
+
+TEST(Pose, BodyOscillationKeepsTheFlierCentreOfMassFixed) {
+  FlierGeometry g = geometry();
+  const FlierPose pose(case2_kinematics(), g);
+  const double f = g.wing_mass_fraction;  // 2 m_w / M
+  for (double c : {0.1, 3.37, 6.5, 8.02}) {
+    const FlierLocalPose l = pose.local(c * kT);
+    // (m_b / M) body + (m_w / M) (right CM + left CM) = 0, relative to the flier CM.
+    const Vec3 right = point_motion(l.right_wing, g.wing_cm).x;
+    const Vec3 left = point_motion(l.left_wing, Vec3(1, -1, 1).asDiagonal() * g.wing_cm).x;
+    const Vec3 cm = (1.0 - f) * l.body.p + 0.5 * f * (right + left);
+    EXPECT_LT(cm.norm(), 1e-18);
+    EXPECT_EQ(l.body.p.y(), 0.0);  // in the x'z' plane
+    EXPECT_GT(l.body.p.norm(), 0.0);
+  }
+}
+
+TEST(Geometry, MaedaPlanformAreaTipAndCentroid) {
+  const MaedaPlanform p;
+  EXPECT_NEAR(p.area(), 0.3245, 0.0005);  // method.md D.2
+  EXPECT_NEAR(p.tip(), 0.999, 0.0005);
+  const auto c = p.centroid();
+  EXPECT_GT(c[1], 0.4);  // the centroid lies mid-span ...
+  EXPECT_LT(c[1], 0.6);
+  EXPECT_LT(std::abs(c[0]), 0.1);  // ... near the feathering axis
+}
+
+TEST(Geometry, MaedaBodyVolumeIsThatOfAFlyBody) {
+  // A body ~1.14 L_w long and ~0.4 L_w thick: an ellipsoid of those sizes has about 0.1 L_w^3.
+  const double v = maeda_body_volume();
+  EXPECT_GT(v, 0.04);
+  EXPECT_LT(v, 0.2);
+}
