@@ -1,14 +1,34 @@
 #!/usr/bin/env bash
-# The demonstration: installs what is missing, builds, and runs the default demo case.
-# For now the demo validates the paper's fruit-fly hover Case 2 and prints its derived quantities
-# (a dry run: the flow solver is not built yet); later versions run the coarse hover itself.
+# The demonstration: installs what is missing, builds, and runs the default demo.
+# For now (the flow solver is not built yet) it
+#   1. integrates the torque-free rigid body (the intermediate-axis flip) and prints its flips,
+#   2. exports the wing kinematics of the paper's Case 1 and Case 2 and draws Figs. 4 and 5,
+#   3. validates the fruit-fly hover Case 2 and prints its derived quantities (u_ref, Re, k, memory).
+# Later versions run the coarse fruit-fly hover itself.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 scripts/install-deps.sh
 scripts/build.sh
+ff="$root/build/bin/freeflight"
 out=${OUTPUT:-$root/output/demo}
-echo "== demo: cases/drosophila/case2.yaml (dry run) =="
-mpiexec -n 1 "$root/build/bin/freeflight" cases/drosophila/case2.yaml --dry-run --output "$out"
-echo "run-demo.sh: done; the resolved case is $out/case.resolved.yaml"
+
+echo "== 1. torque-free rigid body: cases/verification/rigid_body_torque_free.yaml =="
+mpiexec -n 1 "$ff" cases/verification/rigid_body_torque_free.yaml --output "$out/torque_free"
+/usr/bin/python3 - "$out/torque_free/timeseries.csv" <<'PY'
+import sys, numpy as np
+d = np.genfromtxt(sys.argv[1], delimiter=",", names=True, skip_header=1)
+s = np.sign(d["Wy"]); flips = d["t"][1:][s[1:] != s[:-1]]
+print(f"Wy changed sign at t = {', '.join(f'{t:.2f}' for t in flips)} s (half period {np.diff(flips).mean():.3f} s)")
+PY
+
+echo "== 2. wing kinematics of Case 1 and Case 2 (paper Figs. 4 and 5) =="
+mpiexec -n 1 "$ff" kinematics cases/drosophila/case1.yaml --output "$out/kinematics_case1" --quiet
+mpiexec -n 1 "$ff" kinematics cases/drosophila/case2.yaml --output "$out/kinematics_case2" --quiet
+/usr/bin/python3 scripts/plot_kinematics.py "$out/kinematics_case1/kinematics.csv" \
+  "$out/kinematics_case2/kinematics.csv" --labels "Case 1" "Case 2" --out "$out/figures"
+
+echo "== 3. fruit-fly hover Case 2: validate and print derived quantities (dry run) =="
+mpiexec -n 1 "$ff" cases/drosophila/case2.yaml --dry-run --output "$out/case2"
+echo "run-demo.sh: done; outputs in $out"

@@ -40,7 +40,7 @@ kinematics:
     feathering: {a: [-0.00864, -0.04890, -0.02056, 0.19649], b: [0.0, -1.17586, -0.01216, -0.17590]}
   phase_shift_cycles: 0.0       # this set already begins each cycle at the end of the upstroke (the
                                 # positional maximum, t/T = 0.999): the paper's 0.1-cycle shift is built in
-  blend_cycles: 0.05            # tanh blending time between cycles, in periods
+  blend_cycles: 0.2             # the tanh transition to new parameters takes the first 0.2 T of a cycle
   schedule:                     # paper Table 3, degrees: Case 1 keeps the tethered parameters
     - {cycles: [1, 12], amplitude: 132.5, mean_positional: 8.0, aspa: 50.0}
 

@@ -4,14 +4,35 @@
 
 namespace freeflight::kinematics {
 
-Schedule::Schedule(std::vector<ScheduleRow> rows, double period, double blend_time)
-    : m_rows(std::move(rows)), m_period(period), m_tau(blend_time) {}
+Schedule::Schedule(std::vector<ScheduleRow> rows, double period, double blend_width)
+    : m_rows(std::move(rows)), m_period(period), m_width(blend_width) {}
 
 std::vector<double> Schedule::boundaries() const {
   std::vector<double> t;
   for (std::size_t k = 1; k < m_rows.size(); ++k) t.push_back((m_rows[k].first - 1) * m_period);
   return t;
 }
+
+namespace {
+
+/// Smooth step from 0 at u <= 0 to 1 at u >= 1 built on tanh: s = (1 + tanh g) / 2 with
+/// g = (u - 1/2) / (u (1 - u)). Every derivative vanishes at both ends, so a change of parameters
+/// leaves the motion before the boundary untouched and is C-infinity across it.
+Sample smooth_step(double u) {
+  if (u <= 0.0) return {0.0, 0.0, 0.0};
+  if (u >= 1.0) return {1.0, 0.0, 0.0};
+  const double D = u * u * (1.0 - u) * (1.0 - u);
+  const double g = (u - 0.5) / (u * (1.0 - u));
+  if (std::abs(g) > 40.0) return {g > 0 ? 1.0 : 0.0, 0.0, 0.0};  // tanh is +-1 to double precision
+  const double N = u * u - u + 0.5;
+  const double dg = N / D;
+  const double dD = 2.0 * u * (1.0 - u) * (1.0 - 2.0 * u);
+  const double d2g = ((2.0 * u - 1.0) * D - N * dD) / (D * D);
+  const double th = std::tanh(g), sech2 = 1.0 - th * th;
+  return {0.5 * (1.0 + th), 0.5 * sech2 * dg, 0.5 * sech2 * (d2g - 2.0 * th * dg * dg)};
+}
+
+}  // namespace
 
 Parameters Schedule::at(double t) const {
   Parameters p;
@@ -21,14 +42,12 @@ Parameters Schedule::at(double t) const {
   p.aspa.value = m_rows[0].aspa;
   for (std::size_t k = 1; k < m_rows.size(); ++k) {
     const double tk = (m_rows[k].first - 1) * m_period;
-    const double u = (t - tk) / m_tau;
-    // Far from the boundary tanh is exactly +-1 in double precision; skip the work.
-    if (u < -40.0) continue;
-    const double th = std::tanh(u), sech2 = 1.0 - th * th;
-    const double s = 0.5 * (1.0 + th), ds = 0.5 * sech2 / m_tau, d2s = -sech2 * th / (m_tau * m_tau);
+    if (t <= tk) break;  // rows start in order: nothing later has begun
+    const Sample s = smooth_step((t - tk) / m_width);
+    const double ds = s.d1 / m_width, d2s = s.d2 / (m_width * m_width);
     auto blend = [&](Sample& out, double prev, double next) {
       const double jump = next - prev;
-      out.value += s * jump;
+      out.value += s.value * jump;
       out.d1 += ds * jump;
       out.d2 += d2s * jump;
     };

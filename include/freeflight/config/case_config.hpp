@@ -388,7 +388,7 @@ struct KinematicsConfig {
   FourierKinematics fourier;
   std::optional<BermanWangKinematics> berman_wang;
   double phase_shift_cycles = 0.0;
-  double blend_cycles = 0.05;
+  double blend_cycles = 0.2;
   std::vector<ScheduleEntry> schedule;
 
   template <class V>
@@ -400,8 +400,9 @@ struct KinematicsConfig {
     v("phase_shift_cycles", phase_shift_cycles, "T", Rule::half_open(0.0, 1.0),
       "The base waveform is evaluated at phase t/T + this, so that each cycle starts at the end of the upstroke. "
       "The paper shifts its base data by 0.1; Maeda's Fourier set (the default) already starts there, so 0.");
-    v("blend_cycles", blend_cycles, "T", Rule::positive(),
-      "Time constant tau_s of the tanh blend between the parameters of consecutive cycles.");
+    v("blend_cycles", blend_cycles, "T", Rule::range(0.01, 1.0),
+      "Duration of the tanh transition to a schedule row's parameters, at the start of its first cycle "
+      "(motion before that cycle is unchanged; docs/frames.md).");
     v("schedule", schedule, "", Rule::any().sizes(1, 100000).must(),
       "Per-cycle amplitude, mean positional angle and ASPA; rows cover cycles 1.. without gaps.");
   }

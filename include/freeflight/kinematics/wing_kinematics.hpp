@@ -1,6 +1,7 @@
 // Wing angles over time: the base waveform, scaled per wingbeat by the schedule of stroke amplitude
 // Phi, mean positional angle and anatomical stroke plane angle (paper Table 3), with the parameters of
-// consecutive cycles blended by a hyperbolic tangent (method.md C.3). Everything analytic.
+// consecutive cycles blended by a hyperbolic-tangent step at the start of the cycle that changes them
+// (method.md C.3, docs/frames.md). Everything analytic.
 // Times in seconds, angles in radians, rates in rad/s and rad/s^2.
 #pragma once
 
@@ -24,12 +25,15 @@ struct Parameters {
   Sample amplitude, mean_positional, aspa;
 };
 
-/// Per-cycle parameters as smooth functions of time: p(t) = p_1 + sum_k s_k(t) (p_k - p_{k-1}),
-/// s_k = (1 + tanh((t - t_k) / tau)) / 2, t_k the start of row k's first cycle.
+/// Per-cycle parameters as smooth functions of time: p(t) = p_1 + sum_k s_k(t) (p_k - p_{k-1}), with
+/// t_k the start of row k's first cycle, u = (t - t_k) / w and the tanh step
+/// s_k = (1 + tanh((u - 1/2) / (u (1 - u)))) / 2 on 0 < u < 1 (0 before, 1 after): the change happens
+/// within the first w of the new row's cycle, leaves everything before t_k exactly as it was, and is
+/// smooth (all derivatives continuous) at both ends.
 class Schedule {
  public:
-  /// `rows` tile cycles 1..N in order; `period` T (s); `blend_time` tau (s).
-  Schedule(std::vector<ScheduleRow> rows, double period, double blend_time);
+  /// `rows` tile cycles 1..N in order; `period` T (s); `blend_width` w (s), at most T.
+  Schedule(std::vector<ScheduleRow> rows, double period, double blend_width);
   Parameters at(double t) const;
   /// Times (s) at which the parameters change: the starts of rows 2..N.
   std::vector<double> boundaries() const;
@@ -39,7 +43,7 @@ class Schedule {
 
  private:
   std::vector<ScheduleRow> m_rows;
-  double m_period, m_tau;
+  double m_period, m_width;
 };
 
 /// Wing angles at a time, with rates and accelerations (rad, rad/s, rad/s^2).

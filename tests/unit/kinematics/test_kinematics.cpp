@@ -37,7 +37,7 @@ std::vector<ScheduleRow> case2_rows() {
 }
 
 WingKinematics case2_kinematics(double shift = 0.0) {
-  return WingKinematics(maeda(), Schedule(case2_rows(), kT, 0.05 * kT), kT, shift);
+  return WingKinematics(maeda(), Schedule(case2_rows(), kT, 0.2 * kT), kT, shift);
 }
 
 FlierGeometry geometry() {
@@ -135,13 +135,18 @@ TEST(WingKinematics, AnglesAndRatesAreContinuousAcrossEveryScheduleChange) {
     };
     const auto wide = gap(1e-5 * kT), narrow = gap(1e-7 * kT);
     for (int i = 0; i < 9; ++i) EXPECT_LE(narrow[i], wide[i] / 50.0 + 1e-9) << "quantity " << i << " at " << tb / kT;
-    // The blend really goes from one row to the next within a few tau.
-    const Parameters before = kin.schedule().at(tb - 0.3 * kT), after = kin.schedule().at(tb + 0.3 * kT);
-    EXPECT_GT(std::abs(after.aspa.value - before.aspa.value) + std::abs(after.amplitude.value - before.amplitude.value),
-              1e-3);
+    // The transition takes the first 0.2 T of the new row's cycle: before it the old row's values hold
+    // exactly, after it the new row's.
+    const auto rows = case2_rows();
+    const auto k = static_cast<std::size_t>(std::lround(tb / kT));  // row index whose cycle starts at tb
+    const std::size_t row = k == 5 ? 1 : (k == 6 ? 2 : (k == 7 ? 3 : 4));
+    EXPECT_EQ(kin.schedule().at(tb).aspa.value, rows[row - 1].aspa);
+    EXPECT_EQ(kin.schedule().at(tb).aspa.d1, 0.0);
+    EXPECT_NEAR(kin.schedule().at(tb + 0.2 * kT).aspa.value, rows[row].aspa, 1e-15);
+    EXPECT_NEAR(kin.schedule().at(tb + 0.2 * kT).amplitude.value, rows[row].amplitude, 1e-15);
   }
   // And the analytic rates of the blended parameters match finite differences inside a blend.
-  const double t = boundaries[0] + 0.01 * kT, h = 1e-6 * kT;
+  const double t = boundaries[0] + 0.08 * kT, h = 1e-6 * kT;
   const Parameters p = kin.schedule().at(t);
   EXPECT_NEAR(p.aspa.d1, (kin.schedule().at(t + h).aspa.value - kin.schedule().at(t - h).aspa.value) / (2 * h),
               1e-6 * std::abs(p.aspa.d1));
@@ -152,10 +157,25 @@ TEST(WingKinematics, AnglesAndRatesAreContinuousAcrossEveryScheduleChange) {
               1e-5 * std::abs(w.positional.d2));
 }
 
+TEST(WingKinematics, TetheredCyclesAreTheSameInCase1AndCase2) {
+  // Case 1 keeps row 1 for all cycles; Case 2 changes from cycle 6. Up to t/T = 5 (the stored tethered
+  // snapshot both restart from) the two must be identical to the bit.
+  std::vector<ScheduleRow> case1{{1, 12, 132.5 * kDeg, 8.0 * kDeg, 50.0 * kDeg}};
+  const WingKinematics k1(maeda(), Schedule(case1, kT, 0.2 * kT), kT, 0.0), k2 = case2_kinematics();
+  for (int i = 0; i <= 5000; ++i) {
+    const double t = 5.0 * kT * i / 5000.0;
+    const WingAngles a = k1.at(t), b = k2.at(t);
+    ASSERT_EQ(a.positional.value, b.positional.value) << t / kT;
+    ASSERT_EQ(a.positional.d1, b.positional.d1);
+    ASSERT_EQ(a.aspa.value, b.aspa.value);
+  }
+  EXPECT_NE(k1.at(5.1 * kT).aspa.value, k2.at(5.1 * kT).aspa.value);
+}
+
 TEST(Pose, WingAngularVelocityMatchesFiniteDifferenceOfTheRotation) {
   const FlierPose pose(case2_kinematics(), geometry());
   // During a blend (ASPA changing) and inside a steady cycle.
-  for (double c : {5.003, 5.3, 7.97, 10.42}) {
+  for (double c : {5.07, 5.3, 7.13, 10.42}) {
     const double t = c * kT, h = 1e-5 * kT;
     const FlierLocalPose l = pose.local(t);
     for (bool left : {false, true}) {
