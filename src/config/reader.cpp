@@ -294,7 +294,10 @@ std::vector<std::string> split_path(const std::string& path) {
       const auto close = path.find(']', i);
       if (close == std::string::npos || close == i + 1) return {};
       const std::string index = path.substr(i + 1, close - i - 1);
-      if (!std::all_of(index.begin(), index.end(), [](char d) { return d >= '0' && d <= '9'; })) return {};
+      // Digits only, and few enough to fit any list (a longer one is no list index).
+      if (index.size() > 9 || !std::all_of(index.begin(), index.end(), [](char d) { return d >= '0' && d <= '9'; })) {
+        return {};
+      }
       parts.push_back("[" + index + "]");
       i = close;
     } else {

@@ -10,5 +10,6 @@ file(MAKE_DIRECTORY ${corpus})
 add_test(NAME fuzz_case_loader
   COMMAND $<TARGET_FILE:fuzz_case_loader> -max_total_time=${FREEFLIGHT_FUZZ_SECONDS} -timeout=10
           -rss_limit_mb=2048 -dict=${CMAKE_CURRENT_SOURCE_DIR}/case_keys.dict -print_final_stats=1
-          -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${corpus} ${PROJECT_SOURCE_DIR}/cases)
+          -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${corpus} ${PROJECT_SOURCE_DIR}/cases
+          ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
 set_tests_properties(fuzz_case_loader PROPERTIES LABELS fuzz TIMEOUT 300)

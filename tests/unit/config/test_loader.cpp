@@ -174,6 +174,9 @@ TEST(Overrides, MalformedArgumentsAreRefused) {
   EXPECT_THROW(config::parse_override("=5"), core::InputError);
   EXPECT_THROW(config::parse_override("a..b=5"), core::InputError);
   EXPECT_THROW(config::parse_override("a[x]=5"), core::InputError);
+  // Found by the fuzzer: an index too long for any list once escaped as std::out_of_range.
+  EXPECT_THROW(config::parse_override("[0555555555555555555555555555555]=Dnna"), core::InputError);
+  EXPECT_NE(error_of(kRigid, {"[0]=1"}).find("is not a list"), std::string::npos);
   EXPECT_NE(error_of(kRigid, {"flier.inertia=[1,2"}).find("is not valid YAML"), std::string::npos);
 }
 
