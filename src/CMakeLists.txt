@@ -33,6 +33,10 @@ freeflight_module(dynamics
   SOURCES dynamics/rigid_body.cpp
   DEPS freeflight::core)
 
+freeflight_module(grid
+  SOURCES grid/block.cpp grid/generators.cpp grid/quality.cpp grid/plot3d.cpp
+  DEPS freeflight::core freeflight::kinematics)
+
 freeflight_module(io
   SOURCES io/timeseries.cpp
   DEPS freeflight::core)

@@ -27,6 +27,10 @@ freeflight_unit_test(unit_kinematics
   SOURCES unit/kinematics/test_kinematics.cpp
   LIBS freeflight::kinematics)
 
+freeflight_unit_test(unit_grid
+  SOURCES unit/grid/test_grid.cpp
+  LIBS freeflight::grid)
+
 freeflight_unit_test(unit_config
   SOURCES unit/config/test_loader.cpp unit/config/test_cases.cpp unit/config/test_derived.cpp
   LIBS freeflight::config)

@@ -1,0 +1,113 @@
+// A structured grid block: point coordinates with ghost layers, node-based metrics in the
+// conservative (Thomas & Lombard) form so that the discrete metric identities hold to round-off,
+// and the grid velocity of a rigidly moving block. One contiguous array per quantity, i fastest.
+// Lengths in reference lengths (non-dimensional).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "freeflight/core/rotation.hpp"
+
+namespace freeflight::grid {
+
+using core::Mat3;
+using core::Vec3;
+
+/// Point counts of a block in i, j, k (real points, without ghosts).
+struct Dims {
+  int ni = 0, nj = 0, nk = 0;
+  long long points() const { return static_cast<long long>(ni) * nj * nk; }
+  bool operator==(const Dims&) const = default;
+};
+
+/// Node-based metric terms: the contravariant area vectors S_xi = grad(xi)/J etc. and 1/J (the
+/// node's volume), each an array over the block's extended index range.
+struct Metrics {
+  std::array<std::vector<double>, 3> s_xi, s_eta, s_zeta;  ///< (xi_x, xi_y, xi_z)/J and the same for eta, zeta
+  std::vector<double> volume;                              ///< 1/J
+};
+
+/// One structured block.
+class Block {
+ public:
+  Block() = default;
+  /// An empty block of `dims` real points and `ghosts` ghost layers on every side.
+  Block(std::string name, Dims dims, int ghosts);
+
+  const std::string& name() const { return m_name; }
+  const Dims& dims() const { return m_dims; }
+  int ghosts() const { return m_g; }
+  /// Extended sizes (with ghosts) along i, j, k.
+  int ext_i() const { return m_dims.ni + 2 * m_g; }
+  int ext_j() const { return m_dims.nj + 2 * m_g; }
+  int ext_k() const { return m_dims.nk + 2 * m_g; }
+  std::size_t size() const { return static_cast<std::size_t>(ext_i()) * ext_j() * ext_k(); }
+
+  /// Linear index of point (i, j, k); real points have 0 <= i < ni, ghosts -g <= i < 0 and ni <= i < ni + g.
+  std::size_t index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k + m_g) * ext_j() + static_cast<std::size_t>(j + m_g)) * ext_i() +
+           static_cast<std::size_t>(i + m_g);
+  }
+  bool contains(int i, int j, int k) const {
+    return i >= -m_g && i < m_dims.ni + m_g && j >= -m_g && j < m_dims.nj + m_g && k >= -m_g && k < m_dims.nk + m_g;
+  }
+
+  /// Coordinates (current position).
+  std::vector<double>& x() { return m_x[0]; }
+  std::vector<double>& y() { return m_x[1]; }
+  std::vector<double>& z() { return m_x[2]; }
+  const std::vector<double>& x() const { return m_x[0]; }
+  const std::vector<double>& y() const { return m_x[1]; }
+  const std::vector<double>& z() const { return m_x[2]; }
+  Vec3 point(int i, int j, int k) const {
+    const std::size_t n = index(i, j, k);
+    return {m_x[0][n], m_x[1][n], m_x[2][n]};
+  }
+  void set_point(int i, int j, int k, const Vec3& p) {
+    const std::size_t n = index(i, j, k);
+    m_x[0][n] = p.x(), m_x[1][n] = p.y(), m_x[2][n] = p.z();
+  }
+
+  /// Which index directions wrap around (an O-grid's seam): ghost points are copied across it. The
+  /// block then stores its seam twice (first and last planes coincide), as Plot3D files do.
+  std::array<bool, 3>& periodic() { return m_periodic; }
+  const std::array<bool, 3>& periodic() const { return m_periodic; }
+
+  /// Fills the ghost layers from the real points: copies across periodic seams, linear extrapolation
+  /// elsewhere. Generators that know their mapping beyond the boundary set ghosts themselves instead.
+  void fill_ghosts();
+
+  /// Computes the metrics from the coordinates (ghosts included where the stencil fits).
+  void compute_metrics();
+  const Metrics& metrics() const { return m_metrics; }
+  /// The metric vector S_dir ((xi, eta, zeta) for dir 0, 1, 2) at a point.
+  Vec3 area_vector(int dir, int i, int j, int k) const;
+  /// 1/J at a point.
+  double volume(int i, int j, int k) const { return m_metrics.volume[index(i, j, k)]; }
+
+  /// Grid-point velocity of a rigid motion: x_t = v + w x (x - c) at every point (current coordinates).
+  void set_rigid_velocity(const Vec3& v, const Vec3& w, const Vec3& c);
+  const std::array<std::vector<double>, 3>& velocity() const { return m_xt; }
+
+ private:
+  std::string m_name;
+  Dims m_dims;
+  int m_g = 0;
+  std::array<std::vector<double>, 3> m_x, m_xt;
+  std::array<bool, 3> m_periodic{false, false, false};
+  Metrics m_metrics;
+};
+
+/// Central difference of `f` along direction `dir` at (i, j, k): (f[+1] - f[-1]) / 2, the operator
+/// of the metrics and of the identity check.
+double central_difference(const Block& b, const std::vector<double>& f, int dir, int i, int j, int k);
+
+/// Largest |sum over directions of d(S_dir)/d(dir)| relative to the largest metric magnitude: the
+/// discrete metric identity (0 to round-off for the conservative form). Checked wherever its stencil
+/// fits: metrics need two nested central differences, so with g ghost layers they exist on points
+/// -g+2 .. n+g-3 and the identity on -g+3 .. n+g-4 (the real points but the outermost with g = 2).
+double metric_identity_error(const Block& b);
+
+}  // namespace freeflight::grid

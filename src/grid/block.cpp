@@ -1,0 +1,144 @@
+#include "freeflight/grid/block.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace freeflight::grid {
+namespace {
+constexpr int kStep[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+}
+
+Block::Block(std::string name, Dims dims, int ghosts) : m_name(std::move(name)), m_dims(dims), m_g(ghosts) {
+  for (auto& a : m_x) a.assign(size(), 0.0);
+  for (auto& a : m_xt) a.assign(size(), 0.0);
+}
+
+void Block::fill_ghosts() {
+  const int n[3] = {m_dims.ni, m_dims.nj, m_dims.nk};
+  // Direction by direction, so corner ghosts are filled from already-filled edge ghosts.
+  for (int d = 0; d < 3; ++d) {
+    const int lo[3] = {-m_g, -m_g, -m_g};
+    const int hi[3] = {n[0] + m_g, n[1] + m_g, n[2] + m_g};
+    for (int k = lo[2]; k < hi[2]; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j)
+        for (int i = lo[0]; i < hi[0]; ++i) {
+          const int idx[3] = {i, j, k};
+          const int c = idx[d];
+          if (c >= 0 && c < n[d]) continue;
+          // Only fill along d from points that are real in d (other directions may be ghosts).
+          int src[3] = {i, j, k};
+          Vec3 p;
+          if (m_periodic[d]) {
+            // Seam stored twice: planes 0 and n-1 coincide, so the period is n - 1 points.
+            src[d] = c < 0 ? c + (n[d] - 1) : c - (n[d] - 1);
+            p = point(src[0], src[1], src[2]);
+          } else {
+            const int edge = c < 0 ? 0 : n[d] - 1, inner = c < 0 ? 1 : n[d] - 2;
+            const int dist = c < 0 ? -c : c - (n[d] - 1);
+            int e[3] = {i, j, k}, in[3] = {i, j, k};
+            e[d] = edge;
+            in[d] = inner;
+            const Vec3 pe = point(e[0], e[1], e[2]), pi = point(in[0], in[1], in[2]);
+            p = pe + static_cast<double>(dist) * (pe - pi);
+          }
+          set_point(i, j, k, p);
+        }
+  }
+}
+
+double central_difference(const Block& b, const std::vector<double>& f, int dir, int i, int j, int k) {
+  const int* s = kStep[dir];
+  return 0.5 * (f[b.index(i + s[0], j + s[1], k + s[2])] - f[b.index(i - s[0], j - s[1], k - s[2])]);
+}
+
+void Block::compute_metrics() {
+  const std::size_t N = size();
+  for (auto* v : {&m_metrics.s_xi, &m_metrics.s_eta, &m_metrics.s_zeta})
+    for (auto& a : *v) a.assign(N, 0.0);
+  m_metrics.volume.assign(N, 0.0);
+  // Derivatives of the coordinates along each direction, where the stencil fits.
+  std::array<std::array<std::vector<double>, 3>, 3> dx;  // dx[dir][component]
+  for (auto& d : dx)
+    for (auto& a : d) a.assign(N, 0.0);
+  auto in_range = [&](int i, int j, int k, int margin) {
+    return i >= -m_g + margin && i < m_dims.ni + m_g - margin && j >= -m_g + margin && j < m_dims.nj + m_g - margin &&
+           k >= -m_g + margin && k < m_dims.nk + m_g - margin;
+  };
+  for (int k = -m_g; k < m_dims.nk + m_g; ++k)
+    for (int j = -m_g; j < m_dims.nj + m_g; ++j)
+      for (int i = -m_g; i < m_dims.ni + m_g; ++i) {
+        if (!in_range(i, j, k, 1)) continue;
+        const std::size_t n = index(i, j, k);
+        for (int d = 0; d < 3; ++d)
+          for (int c = 0; c < 3; ++c) dx[d][c][n] = central_difference(*this, m_x[c], d, i, j, k);
+      }
+  // Thomas & Lombard: (xi_x / J) = (y_eta z)_zeta - (y_zeta z)_eta, and cyclic, with the same central
+  // operator throughout, so sum_dir delta_dir(S_dir) cancels term by term (the operators commute).
+  // Component c of S_d uses coordinates (a, b) = the other two in cyclic order.
+  std::vector<double> w1(N), w2(N);
+  std::array<std::array<std::vector<double>, 3>*, 3> S = {&m_metrics.s_xi, &m_metrics.s_eta, &m_metrics.s_zeta};
+  for (int d = 0; d < 3; ++d) {
+    const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;  // the two other directions, cyclic
+    for (int c = 0; c < 3; ++c) {
+      const int a = (c + 1) % 3, b = (c + 2) % 3;  // coordinates: S_d[c] = (x_a,d1 x_b)_d2 - (x_a,d2 x_b)_d1
+      for (std::size_t n = 0; n < N; ++n) {
+        w1[n] = dx[d1][a][n] * m_x[b][n];
+        w2[n] = dx[d2][a][n] * m_x[b][n];
+      }
+      auto& out = (*S[d])[c];
+      for (int k = -m_g; k < m_dims.nk + m_g; ++k)
+        for (int j = -m_g; j < m_dims.nj + m_g; ++j)
+          for (int i = -m_g; i < m_dims.ni + m_g; ++i) {
+            if (!in_range(i, j, k, 2)) continue;
+            out[index(i, j, k)] = central_difference(*this, w1, d2, i, j, k) - central_difference(*this, w2, d1, i, j, k);
+          }
+    }
+  }
+  // 1/J = x_d . S_d for each d; average the three (equal in the continuum).
+  for (int k = -m_g + 2; k < m_dims.nk + m_g - 2; ++k)
+    for (int j = -m_g + 2; j < m_dims.nj + m_g - 2; ++j)
+      for (int i = -m_g + 2; i < m_dims.ni + m_g - 2; ++i) {
+        const std::size_t n = index(i, j, k);
+        double v = 0.0;
+        for (int d = 0; d < 3; ++d)
+          for (int c = 0; c < 3; ++c) v += dx[d][c][n] * (*S[d])[c][n];
+        m_metrics.volume[n] = v / 3.0;
+      }
+}
+
+Vec3 Block::area_vector(int dir, int i, int j, int k) const {
+  const auto& s = dir == 0 ? m_metrics.s_xi : (dir == 1 ? m_metrics.s_eta : m_metrics.s_zeta);
+  const std::size_t n = index(i, j, k);
+  return {s[0][n], s[1][n], s[2][n]};
+}
+
+void Block::set_rigid_velocity(const Vec3& v, const Vec3& w, const Vec3& c) {
+  for (std::size_t n = 0; n < size(); ++n) {
+    const Vec3 r(m_x[0][n] - c.x(), m_x[1][n] - c.y(), m_x[2][n] - c.z());
+    const Vec3 u = v + w.cross(r);
+    m_xt[0][n] = u.x(), m_xt[1][n] = u.y(), m_xt[2][n] = u.z();
+  }
+}
+
+double metric_identity_error(const Block& b) {
+  const Metrics& m = b.metrics();
+  double worst = 0.0, scale = 0.0;
+  for (const auto* s : {&m.s_xi, &m.s_eta, &m.s_zeta})
+    for (const auto& a : *s)
+      for (double v : a) scale = std::max(scale, std::abs(v));
+  const std::array<const std::array<std::vector<double>, 3>*, 3> S = {&m.s_xi, &m.s_eta, &m.s_zeta};
+  // Metrics exist where two nested central differences fit (g - 2 points into the ghost band); their
+  // divergence one point further in.
+  const int margin = 3 - b.ghosts();
+  for (int k = margin; k < b.dims().nk - margin; ++k)
+    for (int j = margin; j < b.dims().nj - margin; ++j)
+      for (int i = margin; i < b.dims().ni - margin; ++i)
+        for (int c = 0; c < 3; ++c) {
+          double sum = 0.0;
+          for (int d = 0; d < 3; ++d) sum += central_difference(b, (*S[d])[c], d, i, j, k);
+          worst = std::max(worst, std::abs(sum));
+        }
+  return scale > 0 ? worst / scale : worst;
+}
+
+}  // namespace freeflight::grid

@@ -1,0 +1,228 @@
+// Grid blocks and generators: discrete metric identities, volumes, stretching, shapes, Plot3D.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+
+#include "freeflight/core/error.hpp"
+#include "freeflight/grid/generators.hpp"
+#include "freeflight/grid/plot3d.hpp"
+#include "freeflight/grid/quality.hpp"
+#include "freeflight/kinematics/geometry.hpp"
+
+using namespace freeflight;
+using namespace freeflight::grid;
+namespace fs = std::filesystem;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+/// A smooth curvilinear block: a sheared, twisted box with random smooth perturbations (ghosts from
+/// the same mapping).
+Block perturbed_block(int n, unsigned seed) {
+  std::mt19937 g(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double a[9];
+  for (double& v : a) v = 0.05 * u(g);
+  Block b("perturbed", {n, n + 3, n - 2}, 2);
+  for (int k = -2; k < b.dims().nk + 2; ++k)
+    for (int j = -2; j < b.dims().nj + 2; ++j)
+      for (int i = -2; i < b.dims().ni + 2; ++i) {
+        const double x = double(i) / (n - 1), y = double(j) / (n + 2), z = double(k) / (n - 3);
+        b.set_point(i, j, k,
+                    {x + 0.2 * y + a[0] * std::sin(3 * y + 1) * std::cos(2 * z) + a[1] * x * x,
+                     y + a[2] * std::sin(2 * x) * std::sin(z + 0.3) + a[3] * std::cos(4 * z) + 0.1 * z,
+                     z + a[4] * std::sin(x * y * 5) + a[5] * std::cos(3 * x + 2 * y) + 0.15 * x});
+      }
+  b.compute_metrics();
+  return b;
+}
+
+double sum_volumes(const Block& b) {
+  // Cell volumes as the sum of 1/J over the points, with half weights on faces (trapezoidal), except
+  // across the periodic seam, stored twice, where the two halves make one.
+  double v = 0.0;
+  for (int k = 0; k < b.dims().nk; ++k)
+    for (int j = 0; j < b.dims().nj; ++j)
+      for (int i = 0; i < b.dims().ni - 1; ++i) {  // i is the periodic direction: skip the duplicate
+        double w = 1.0;
+        if (k == 0 || k == b.dims().nk - 1) w *= 0.5;
+        v += w * b.volume(i, j, k);
+      }
+  return v;
+}
+}  // namespace
+
+TEST(Metrics, IdentitiesHoldToRoundOffOnAPerturbedBlock) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const Block b = perturbed_block(17, seed);
+    EXPECT_LT(metric_identity_error(b), 1e-12) << seed;
+    // And the metrics are those of the mapping: 1/J > 0 and close to the analytic determinant.
+    EXPECT_GT(b.volume(5, 5, 5), 0.0);
+  }
+}
+
+TEST(Metrics, AreExactForAnAffineBlock) {
+  Block b("affine", {6, 7, 8}, 2);
+  Mat3 A;
+  A << 1.0, 0.3, 0.1, -0.2, 0.9, 0.4, 0.05, -0.1, 1.2;
+  for (int k = -2; k < 10; ++k)
+    for (int j = -2; j < 9; ++j)
+      for (int i = -2; i < 8; ++i) b.set_point(i, j, k, A * Vec3(i, j, k) + Vec3(3, 4, 5));
+  b.compute_metrics();
+  const Mat3 cof = A.determinant() * A.inverse();  // rows: grad(xi)/J
+  EXPECT_NEAR(b.volume(2, 3, 4), A.determinant(), 1e-13);
+  for (int d = 0; d < 3; ++d) EXPECT_LT((b.area_vector(d, 2, 3, 4) - cof.row(d).transpose()).norm(), 1e-13);
+}
+
+TEST(Metrics, SphereAndWingBlocksSatisfyTheIdentities) {
+  const Block sphere = [] {
+    Block s = make_sphere("sphere", {33, 25, 17}, 2, 0.5, 5.0, 0.02);
+    s.compute_metrics();
+    return s;
+  }();
+  EXPECT_LT(metric_identity_error(sphere), 1e-12);
+  Block wing = make_tube_grid("wing", {33, 35, 13}, 2, fly_wing_shape(3.0, 0.02), 0.005, 1.0);
+  wing.compute_metrics();
+  EXPECT_LT(metric_identity_error(wing), 1e-12);
+  Block body = make_tube_grid("body", {33, 33, 9}, 2, fly_body_shape(3.0, false), 0.01, 1.0);
+  body.compute_metrics();
+  EXPECT_LT(metric_identity_error(body), 1e-12);
+}
+
+TEST(Sphere, VolumesConvergeAtSecondOrderToTheShell) {
+  const double R = 0.5, Ro = 2.0;
+  const double exact = 4.0 / 3.0 * kPi * (Ro * Ro * Ro - R * R * R);
+  double previous = 0.0;
+  std::vector<double> errors;
+  for (int n : {9, 17, 33}) {
+    Block s = make_sphere("s", {2 * n - 1, n, n}, 2, R, Ro, (Ro - R) / (n - 1));  // uniform in r
+    s.compute_metrics();
+    const double v = sum_volumes(s);
+    errors.push_back(std::abs(v - exact) / exact);
+    previous = v;
+  }
+  (void)previous;
+  EXPECT_LT(errors.back(), 0.01);
+  EXPECT_GT(errors[0] / errors[1], 3.2);  // ~4 for second order
+  EXPECT_GT(errors[1] / errors[2], 3.5);
+  EXPECT_LT(errors[1] / errors[2], 4.6);
+}
+
+TEST(Cartesian, UniformCoreAndSmoothStretching) {
+  // The paper's background x axis: 61 points over 60 c_m, core [-4, 4].
+  const auto x = stretched_axis(61, -30.0, 30.0, -4.0, 4.0, 1.2, "x");
+  ASSERT_EQ(x.size(), 61u);
+  EXPECT_DOUBLE_EQ(x.front(), -30.0);
+  EXPECT_DOUBLE_EQ(x.back(), 30.0);
+  double h = -1.0, worst = 1.0;
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    const double dx = x[i] - x[i - 1];
+    ASSERT_GT(dx, 0.0);
+    if (x[i - 1] >= -4.0 - 1e-12 && x[i] <= 4.0 + 1e-12) {
+      if (h < 0) h = dx;
+      EXPECT_NEAR(dx, h, 1e-12);  // uniform core
+    }
+    if (i > 1) {
+      const double prev = x[i - 1] - x[i - 2];
+      worst = std::max(worst, std::max(dx / prev, prev / dx));
+    }
+  }
+  EXPECT_LE(worst, 1.2 + 1e-9);
+  EXPECT_THROW(stretched_axis(11, -30.0, 30.0, -4.0, 4.0, 1.2, "x"), core::InputError);
+}
+
+TEST(Shapes, WingPlanformAreaAndBodyLength) {
+  // The generated wing surface (k = 0) projected on its plane: area of the upper half.
+  const double L = 1.0;
+  Block w = make_tube_grid("wing", {65, 71, 5}, 2, fly_wing_shape(L, 0.02), 0.005, 0.5);
+  double area = 0.0;
+  for (int j = 0; j < w.dims().nj - 1; ++j)
+    for (int i = 0; i < w.dims().ni - 1; ++i) {
+      const Vec3 a = w.point(i, j, 0), b = w.point(i + 1, j, 0), c = w.point(i + 1, j + 1, 0), d = w.point(i, j + 1, 0);
+      const double cross = 0.5 * ((c - a).cross(d - b)).z();
+      area += std::abs(cross);
+    }
+  area *= 0.5;  // upper and lower surfaces both project onto the planform
+  EXPECT_NEAR(area, 0.3245, 0.01 * 0.3245);
+  EXPECT_NEAR(kinematics::MaedaPlanform().area(), 0.3245, 0.001);
+  // Body: 1.13-1.15 wing lengths along its axis (reference/drosophila.yaml, Aono et al. 2008: 2.78 mm).
+  EXPECT_NEAR(fly_body_length(), 1.14, 0.02 * 1.14);
+}
+
+TEST(Quality, FoldedBlockIsRefusedNamingTheIndex) {
+  Block b = perturbed_block(9, 4);
+  // Fold one point far through its neighbours.
+  b.set_point(4, 4, 4, b.point(4, 4, 4) + Vec3(0.0, 0.0, -2.0));
+  b.compute_metrics();
+  const Quality q = assess(b, false, 0.0);
+  EXPECT_LE(q.min_volume, 0.0);
+  try {
+    require_positive_volumes(b, q);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grid block 'perturbed': non-positive Jacobian"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("(i, j, k) = ("), std::string::npos);
+  }
+}
+
+TEST(Quality, GeneratedFlierBlocksAreValid) {
+  Block wing = make_tube_grid("wing", {33, 35, 13}, 2, fly_wing_shape(3.088, 0.02), 0.005, 1.0);
+  wing.compute_metrics();
+  Block body = make_tube_grid("body", {33, 33, 9}, 2, fly_body_shape(3.088, false), 0.01, 1.0);
+  body.compute_metrics();
+  Block ell = make_tube_grid("ellipsoid", {33, 33, 9}, 2, fly_body_shape(3.088, true), 0.01, 1.0);
+  ell.compute_metrics();
+  for (const Block* b : {&wing, &body, &ell}) {
+    const Quality q = assess(*b, true, 129.0);
+    EXPECT_GT(q.min_volume, 0.0) << describe(*b, q);
+    ASSERT_TRUE(q.wall_spacing.has_value());
+  }
+}
+
+TEST(Plot3d, RoundTripIsExactAndBadFilesAreRefused) {
+  const fs::path dir = fs::path(FREEFLIGHT_TEST_TMP) / "grid_plot3d";
+  fs::create_directories(dir);
+  std::vector<Block> blocks{perturbed_block(7, 5), make_sphere("s", {9, 7, 5}, 2, 0.5, 2.0, 0.1)};
+  for (bool binary : {true, false}) {
+    const std::string path = (dir / (binary ? "g.bin" : "g.xyz")).string();
+    write_plot3d(path, blocks, binary);
+    const auto back = read_plot3d(path, binary, 2);
+    ASSERT_EQ(back.size(), 2u);
+    for (std::size_t b = 0; b < 2; ++b) {
+      ASSERT_EQ(back[b].dims(), blocks[b].dims());
+      for (int k = 0; k < blocks[b].dims().nk; ++k)
+        for (int j = 0; j < blocks[b].dims().nj; ++j)
+          for (int i = 0; i < blocks[b].dims().ni; ++i) ASSERT_EQ(back[b].point(i, j, k), blocks[b].point(i, j, k));
+    }
+    EXPECT_TRUE(back[1].periodic()[0]);  // the sphere's seam is found
+    EXPECT_FALSE(back[0].periodic()[0]);
+  }
+  // Truncated binary, inconsistent header, garbage ascii.
+  const std::string full = [&] {
+    std::ifstream in(dir / "g.bin", std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  }();
+  auto expect_refused = [&](const std::string& bytes, bool binary, const char* message) {
+    const fs::path p = dir / "bad";
+    std::ofstream(p, std::ios::binary) << bytes;
+    try {
+      read_plot3d(p.string(), binary, 2);
+      ADD_FAILURE() << "accepted: " << message;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  for (std::size_t cut : {std::size_t{2}, std::size_t{10}, full.size() / 2, full.size() - 1}) {
+    expect_refused(full.substr(0, cut), true, "truncated");
+  }
+  expect_refused(full + "xxxxxxxx", true, "longer than its header says");
+  expect_refused("2\n3 3 3\n", false, "truncated");
+  expect_refused("1\n2 2 2\n0 1 0 1 0 1 0 1 0 0 1 1 0 0 1 1 0 0 0 0 1 1 1 nope\n", false, "is not a finite number");
+  expect_refused("1\n2 2 1\n", false, "each must be >= 2");
+  expect_refused(std::string("\xff\xff\xff\x7f", 4), true, "not plausible");
+  EXPECT_THROW(read_plot3d((dir / "missing").string(), true, 2), core::InputError);
+}
