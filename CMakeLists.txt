@@ -27,7 +27,7 @@ add_compile_options(-Wall -Wextra)
 
 # ---- dependencies (all from Debian's packages; see scripts/install-deps.sh) ----------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(MPI REQUIRED COMPONENTS C CXX)
 set(HDF5_PREFER_PARALLEL ON)
 find_package(HDF5 REQUIRED COMPONENTS C)
 if(NOT HDF5_IS_PARALLEL)

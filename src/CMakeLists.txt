@@ -38,13 +38,14 @@ freeflight_module(grid
   DEPS freeflight::core freeflight::kinematics)
 
 freeflight_module(io
-  SOURCES io/timeseries.cpp
-  DEPS freeflight::core)
+  SOURCES io/timeseries.cpp io/grid_file.cpp
+  DEPS freeflight::core freeflight::grid
+  PRIVATE_DEPS HDF5::HDF5 MPI::MPI_C)
 
 freeflight_module(app
-  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp
+  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp app/grids.cpp
   DEPS freeflight::core freeflight::parallel freeflight::config freeflight::kinematics freeflight::dynamics
-       freeflight::io
+       freeflight::grid freeflight::io
   PRIVATE_DEPS CLI11::CLI11 yaml-cpp)
 
 add_executable(freeflight app/main.cpp)

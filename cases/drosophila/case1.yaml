@@ -84,8 +84,8 @@ grid:                           # paper Table 1; lengths in c_m
       boundaries:
         imin: {type: periodic}
         imax: {type: periodic}
-        jmin: {type: overset}
-        jmax: {type: overset}
+        jmin: {type: axis}
+        jmax: {type: axis}
         kmin: {type: wall}
         kmax: {type: overset}
     - name: right_wing
@@ -96,8 +96,8 @@ grid:                           # paper Table 1; lengths in c_m
       boundaries:
         imin: {type: periodic}
         imax: {type: periodic}
-        jmin: {type: overset}
-        jmax: {type: overset}
+        jmin: {type: axis}
+        jmax: {type: axis}
         kmin: {type: wall}
         kmax: {type: overset}
     - name: left_wing
@@ -108,8 +108,8 @@ grid:                           # paper Table 1; lengths in c_m
       boundaries:
         imin: {type: periodic}
         imax: {type: periodic}
-        jmin: {type: overset}
-        jmax: {type: overset}
+        jmin: {type: axis}
+        jmax: {type: axis}
         kmin: {type: wall}
         kmax: {type: overset}
 

@@ -89,8 +89,8 @@ grid:                           # paper Table 1; lengths in c_m
       boundaries:
         imin: {type: periodic}
         imax: {type: periodic}
-        jmin: {type: overset}
-        jmax: {type: overset}
+        jmin: {type: axis}
+        jmax: {type: axis}
         kmin: {type: wall}
         kmax: {type: overset}
     - name: right_wing
@@ -101,8 +101,8 @@ grid:                           # paper Table 1; lengths in c_m
       boundaries:
         imin: {type: periodic}
         imax: {type: periodic}
-        jmin: {type: overset}
-        jmax: {type: overset}
+        jmin: {type: axis}
+        jmax: {type: axis}
         kmin: {type: wall}
         kmax: {type: overset}
     - name: left_wing
@@ -113,8 +113,8 @@ grid:                           # paper Table 1; lengths in c_m
       boundaries:
         imin: {type: periodic}
         imax: {type: periodic}
-        jmin: {type: overset}
-        jmax: {type: overset}
+        jmin: {type: axis}
+        jmax: {type: axis}
         kmin: {type: wall}
         kmax: {type: overset}
 

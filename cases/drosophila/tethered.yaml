@@ -78,8 +78,8 @@ grid:                           # paper Table 1; lengths in c_m
       boundaries:
         imin: {type: periodic}
         imax: {type: periodic}
-        jmin: {type: overset}
-        jmax: {type: overset}
+        jmin: {type: axis}
+        jmax: {type: axis}
         kmin: {type: wall}
         kmax: {type: overset}
     - name: right_wing
@@ -90,8 +90,8 @@ grid:                           # paper Table 1; lengths in c_m
       boundaries:
         imin: {type: periodic}
         imax: {type: periodic}
-        jmin: {type: overset}
-        jmax: {type: overset}
+        jmin: {type: axis}
+        jmax: {type: axis}
         kmin: {type: wall}
         kmax: {type: overset}
     - name: left_wing
@@ -102,8 +102,8 @@ grid:                           # paper Table 1; lengths in c_m
       boundaries:
         imin: {type: periodic}
         imax: {type: periodic}
-        jmin: {type: overset}
-        jmax: {type: overset}
+        jmin: {type: axis}
+        jmax: {type: axis}
         kmin: {type: wall}
         kmax: {type: overset}
 

@@ -36,6 +36,7 @@ std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
       "Navier-Stokes coupled to quaternion rigid-body dynamics).\n\n"
       "Usage: mpirun -n N freeflight CASE.yaml [options]\n"
       "       freeflight kinematics CASE.yaml [options]   (wing kinematics to OUTPUT/kinematics.csv)\n"
+      "       freeflight grid CASE.yaml [options]         (grid blocks to OUTPUT/grid.xmf for ParaView)\n"
       "Exit codes: 0 done, 1 internal error, 2 bad input, 3 diverged, 4 I/O failure.",
       "freeflight"};
   add_case_options(cli, o);
@@ -50,6 +51,10 @@ std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
       "kinematics", "Write the wing angles of both wings, their rates and the body-oscillation offset over the "
                     "scheduled cycles to OUTPUT/kinematics.csv (flier cases); plot with scripts/plot_kinematics.py");
   add_case_options(*kin, o);
+  CLI::App* grd = cli.add_subcommand(
+      "grid", "Generate (or read) the case's grid blocks, check their quality, and write OUTPUT/grid.h5 + grid.xmf "
+              "(open the .xmf in ParaView) and OUTPUT/grid.xyz (binary multi-block Plot3D); nothing is solved");
+  add_case_options(*grd, o);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -66,6 +71,7 @@ std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
     return 2;
   }
   if (kin->parsed()) o.command = "kinematics";
+  if (grd->parsed()) o.command = "grid";
   if (o.case_file.empty() && !o.print_case_reference) {
     fmt::print(stderr, "freeflight: error: no case file given\nUsage: freeflight CASE.yaml [options]; "
                        "'freeflight --help' lists the options.\n");

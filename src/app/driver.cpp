@@ -1,4 +1,7 @@
 #include "freeflight/app/driver.hpp"
+#include "freeflight/app/grids.hpp"
+#include "freeflight/grid/plot3d.hpp"
+#include "freeflight/io/grid_file.hpp"
 #include "freeflight/app/runs.hpp"
 
 #include <fmt/format.h>
@@ -111,6 +114,28 @@ int run(const CliOptions& options) {
   const std::string resolved = (std::filesystem::path(out_dir) / "case.resolved.yaml").string();
   on_root([&] { core::write_file_atomically(resolved, resolved_header(options) + config::to_yaml(cfg)); });
   log.info("resolved case written to {}", resolved);
+
+  // The grid: generated and checked in every mode that has one (a bad grid is bad input, exit 2).
+  std::vector<grid::Block> blocks;
+  if (cfg.grid) {
+    core::PhaseTimers timers;
+    const double t0 = core::wall_seconds();
+    blocks = build_grids(cfg, derived, std::filesystem::path(options.case_file).parent_path().string());
+    const auto quality = check_grids(cfg, derived, blocks);
+    for (std::size_t n = 0; n < blocks.size(); ++n) log.info("  grid {}", grid::describe(blocks[n], quality[n]));
+    log.info("  grid generated and checked in {:.2f} s", core::wall_seconds() - t0);
+  }
+  if (options.command == "grid") {
+    if (!cfg.grid) {
+      throw core::InputError(fmt::format("freeflight grid: the case '{}' has no grid section", options.case_file));
+    }
+    on_root([&] {
+      io::write_grid_files(out_dir, "grid", blocks);
+      grid::write_plot3d((std::filesystem::path(out_dir) / "grid.xyz").string(), blocks, true);
+    });
+    log.info("grid written: {0}/grid.xmf (ParaView; data in {0}/grid.h5) and {0}/grid.xyz (binary Plot3D)", out_dir);
+    return 0;
+  }
 
   if (!options.restart.empty()) {
     if (options.dry_run) {

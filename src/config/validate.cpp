@@ -241,6 +241,11 @@ void check_grid(CaseConfig& c, Diagnostics& d) {
     if (b.sphere && !(b.sphere->outer_radius > b.sphere->radius)) {
       d.error(path + ".sphere.outer_radius", fmt::format("block '{}': outer_radius must exceed radius", b.name));
     }
+    if ((b.generator == "body" || b.generator == "wing") && c.case_.type != "flier") {
+      d.error(path + ".generator", fmt::format("block '{}': the '{}' generator makes a fruit-fly {} and needs a "
+                                               "flier case (its size comes from the flier)",
+                                               b.name, b.generator, b.generator));
+    }
     if (c.case_.type == "flow" && b.attached_to != "none" && b.attached_to != "body") {
       d.error(path + ".attached_to", fmt::format("block '{}': a flow case has no wings to attach to", b.name));
     }

@@ -286,6 +286,65 @@ TEST(Cli, KinematicsExportCoversTheSchedule) {
   EXPECT_TRUE(contains(bad, "needs a flier case")) << bad.output;
 }
 
+TEST(Cli, GridCommandWritesTheFourBlocksOfThePaper) {
+  const fs::path out = scratch("grid");
+  const Result r = run("grid " + kCases + "drosophila/tethered.yaml --output " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* block : {"background' 61x69x53", "body' 33x33x9", "right_wing' 33x35x13", "left_wing' 33x35x13"}) {
+    EXPECT_TRUE(contains(r, std::string("grid block '") + block)) << block << "\n" << r.output;
+  }
+  const std::string xmf = slurp(out / "grid.xmf");
+  EXPECT_NE(xmf.find("<Topology TopologyType=\"3DSMesh\" Dimensions=\"53 69 61\"/>"), std::string::npos) << xmf;
+  EXPECT_NE(xmf.find("grid.h5:/right_wing/x"), std::string::npos);
+  // The HDF5 file holds what the XDMF file points to (checked with the HDF5 tools).
+  const std::string h5ls = "h5ls -r " + (out / "grid.h5").string() + " 2>&1";
+  FILE* p = popen(h5ls.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string listing;
+  std::array<char, 512> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) listing += buf.data();
+  pclose(p);
+  EXPECT_NE(listing.find("/left_wing/volume"), std::string::npos) << listing;
+  EXPECT_NE(listing.find("{13, 35, 33}"), std::string::npos) << listing;
+  EXPECT_TRUE(fs::file_size(out / "grid.xyz") > 4u + 48u);
+}
+
+TEST(Cli, Plot3dGridsAreCheckedAndBadOnesRefused) {
+  const fs::path dir = scratch("plot3d_case");
+  // A 3 x 3 x 3 unit-spaced block, once valid and once folded at its centre point.
+  auto write = [&](const std::string& name, bool folded) {
+    std::ofstream f(dir / name);
+    f << "1\n3 3 3\n";
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < 3; ++j)
+          for (int i = 0; i < 3; ++i) {
+            double v = c == 0 ? i : (c == 1 ? j : k);
+            if (folded && c == 0 && i == 1 && j == 1 && k == 1) v = 5.0;
+            f << v << "\n";
+          }
+  };
+  write("good.xyz", false);
+  write("folded.xyz", true);
+  std::ofstream(dir / "truncated.xyz") << "1\n3 3 3\n0 1 2\n";
+  auto case_text = [](const std::string& file) {
+    return "case: {name: p3d, type: flow}\nfluid: {reynolds: 100}\ntime: {mode: steady}\n"
+           "grid:\n  blocks:\n    - {name: cube, generator: plot3d, plot3d: {file: " + file + ", format: ascii}}\n";
+  };
+  std::ofstream(dir / "good.yaml") << case_text("good.xyz");
+  std::ofstream(dir / "folded.yaml") << case_text("folded.xyz");
+  std::ofstream(dir / "truncated.yaml") << case_text("truncated.xyz");
+  const Result good = run("grid " + (dir / "good.yaml").string() + " --output " + (dir / "out").string());
+  EXPECT_EQ(good.code, 0) << good.output;
+  EXPECT_TRUE(contains(good, "grid block 'cube' 3x3x3")) << good.output;
+  const Result folded = run("grid " + (dir / "folded.yaml").string() + " --output " + (dir / "out2").string());
+  EXPECT_EQ(folded.code, 2) << folded.output;
+  EXPECT_TRUE(contains(folded, "grid block 'cube': non-positive Jacobian")) << folded.output;
+  const Result truncated = run((dir / "truncated.yaml").string() + " --dry-run --output " + (dir / "out3").string());
+  EXPECT_EQ(truncated.code, 2) << truncated.output;
+  EXPECT_TRUE(contains(truncated, "truncated")) << truncated.output;
+}
+
 TEST(Cli, WhatThisVersionCannotRunIsSaidPlainly) {
   const fs::path out = scratch("not_yet");
   const Result r = run(kTethered + " --output " + out.string());

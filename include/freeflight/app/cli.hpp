@@ -9,7 +9,7 @@ namespace freeflight::app {
 
 /// What the user asked for on the command line.
 struct CliOptions {
-  std::string command = "run";    ///< "run" (solve the case) or "kinematics" (export the wing kinematics)
+  std::string command = "run";    ///< "run" (solve the case), "kinematics" (export the wing kinematics), "grid"
   std::string case_file;          ///< the case YAML (positional)
   bool dry_run = false;           ///< parse, validate, print derived quantities, write the resolved case, exit
   std::vector<std::string> sets;  ///< --set key.path=value, in order

@@ -126,8 +126,9 @@ struct BoundaryConfig {
 
   template <class V>
   void fields(V& v) {
-    v("type", type, "", Rule::one_of({"wall", "farfield", "inlet", "outlet", "slip", "symmetry", "periodic", "overset"}),
-      "Boundary condition of the face.");
+    v("type", type, "", Rule::one_of({"wall", "farfield", "inlet", "outlet", "slip", "symmetry", "periodic", "overset", "axis"}),
+      "Boundary condition of the face (`axis`: the closed end of an O-grid, where the grid lines meet "
+      "half a cell beyond the face).");
     v("velocity", velocity, "u_ref", Rule::any(),
       "Wall: velocity of the wall besides the block's own motion; inlet: inflow velocity.");
     v("pressure", pressure, "rho u_ref^2", Rule::any(), "Outlet / far-field pressure.");

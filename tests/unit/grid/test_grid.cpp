@@ -226,3 +226,19 @@ TEST(Plot3d, RoundTripIsExactAndBadFilesAreRefused) {
   expect_refused(std::string("\xff\xff\xff\x7f", 4), true, "not plausible");
   EXPECT_THROW(read_plot3d((dir / "missing").string(), true, 2), core::InputError);
 }
+
+TEST(Block, RigidGridVelocityAndContiguousLayout) {
+  Block b = make_sphere("s", {9, 7, 5}, 2, 0.5, 2.0, 0.1);
+  const Vec3 v(0.1, -0.2, 0.3), w(0.0, 0.0, 2.0), c(1.0, 0.0, 0.0);
+  b.set_rigid_velocity(v, w, c);
+  for (int k = 0; k < 5; ++k) {
+    const Vec3 p = b.point(3, 2, k);
+    const std::size_t n = b.index(3, 2, k);
+    const Vec3 u(b.velocity()[0][n], b.velocity()[1][n], b.velocity()[2][n]);
+    EXPECT_LT((u - (v + w.cross(p - c))).norm(), 1e-15);
+  }
+  // One contiguous array per quantity, i fastest.
+  EXPECT_EQ(b.index(1, 0, 0) - b.index(0, 0, 0), 1u);
+  EXPECT_EQ(b.index(0, 1, 0) - b.index(0, 0, 0), static_cast<std::size_t>(b.ext_i()));
+  EXPECT_EQ(b.x().size(), static_cast<std::size_t>((9 + 4) * (7 + 4) * (5 + 4)));
+}

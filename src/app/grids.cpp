@@ -1,0 +1,133 @@
+#include "freeflight/app/grids.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <numbers>
+
+#include "freeflight/app/setup.hpp"
+#include "freeflight/core/error.hpp"
+#include "freeflight/grid/generators.hpp"
+#include "freeflight/grid/plot3d.hpp"
+
+namespace freeflight::app {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+grid::Dims dims_of(const config::BlockConfig& b) {
+  const auto& n = *b.dims;
+  return {static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2])};
+}
+
+}  // namespace
+
+void mirror_y(grid::Block& b) {
+  grid::Block out(b.name(), b.dims(), b.ghosts());
+  out.periodic() = b.periodic();
+  const int g = b.ghosts(), ni = b.dims().ni;
+  for (int k = -g; k < b.dims().nk + g; ++k)
+    for (int j = -g; j < b.dims().nj + g; ++j)
+      for (int i = -g; i < ni + g; ++i) {
+        const core::Vec3 p = b.point(ni - 1 - i, j, k);
+        out.set_point(i, j, k, {p.x(), -p.y(), p.z()});
+      }
+  b = std::move(out);
+}
+
+void transform(grid::Block& b, const core::Mat3& R, const core::Vec3& p) {
+  for (std::size_t n = 0; n < b.size(); ++n) {
+    const core::Vec3 x = R * core::Vec3(b.x()[n], b.y()[n], b.z()[n]) + p;
+    b.x()[n] = x.x(), b.y()[n] = x.y(), b.z()[n] = x.z();
+  }
+}
+
+std::vector<grid::Block> build_grids(const config::CaseConfig& c, const config::Derived& d, const std::string& case_dir) {
+  std::vector<grid::Block> blocks;
+  if (!c.grid) return blocks;
+  const int g = static_cast<int>(c.grid->ghost_layers);
+  const bool flier = c.case_.type == "flier";
+  // Flier geometry in reference lengths (the mean chord).
+  const double c_m = flier ? *c.flier->mean_chord : 1.0;
+  const double unit = flier ? planform_unit(c) / c_m : 1.0;  // L_w in L_ref
+  kinematics::FlierPose::Global pose;
+  if (flier) {
+    const kinematics::FlierPose fp = make_flier_pose(c, d);
+    const config::InitialState& i = c.dynamics->initial;
+    kinematics::FrameMotion cm;
+    cm.R = core::matrix_from_attitude({i.yaw_deg * kDeg, i.pitch_deg * kDeg, i.roll_deg * kDeg});
+    cm.p = core::Vec3(i.position[0], i.position[1], i.position[2]);
+    pose = fp.global(c.time.start, cm);
+  }
+  for (std::size_t n = 0; n < c.grid->blocks.size(); ++n) {
+    const config::BlockConfig& bc = c.grid->blocks[n];
+    const std::string what = fmt::format("grid.blocks[{}] ('{}')", n, bc.name);
+    grid::Block b;
+    if (bc.generator == "cartesian") {
+      const auto& cg = *bc.cartesian;
+      std::array<std::vector<double>, 3> axes;
+      const char* names = "xyz";
+      for (int a = 0; a < 3; ++a) {
+        std::optional<double> lo, hi;
+        if (cg.uniform_min) lo = (*cg.uniform_min)[a], hi = (*cg.uniform_max)[a];
+        axes[a] = grid::stretched_axis(static_cast<int>((*bc.dims)[a]), cg.extent_min[a], cg.extent_max[a], lo, hi,
+                                       cg.max_stretch_ratio, fmt::format("{} axis {}", what, names[a]));
+      }
+      b = grid::make_cartesian(bc.name, axes, g);
+    } else if (bc.generator == "sphere") {
+      const auto& s = *bc.sphere;
+      b = grid::make_sphere(bc.name, dims_of(bc), g, s.radius, s.outer_radius, s.wall_spacing);
+    } else if (bc.generator == "body") {
+      const auto& s = *bc.body;
+      b = grid::make_tube_grid(bc.name, dims_of(bc), g, grid::fly_body_shape(unit, s.shape == "ellipsoid"),
+                               s.wall_spacing, s.outer_distance);
+    } else if (bc.generator == "wing") {
+      const auto& s = *bc.wing;
+      b = grid::make_tube_grid(bc.name, dims_of(bc), g, grid::fly_wing_shape(unit, s.thickness), s.wall_spacing,
+                               s.outer_distance);
+      if (s.side == "left") mirror_y(b);
+    } else if (bc.generator == "plot3d") {
+      const auto& s = *bc.plot3d;
+      const std::filesystem::path p = std::filesystem::path(s.file).is_absolute()
+                                          ? std::filesystem::path(s.file)
+                                          : std::filesystem::path(case_dir) / s.file;
+      auto read = grid::read_plot3d(p.string(), s.format == "binary", g);
+      if (s.block >= static_cast<std::int64_t>(read.size())) {
+        throw core::InputError(fmt::format("{}: the Plot3D file '{}' has {} blocks, no block {}", what, p.string(),
+                                           read.size(), s.block));
+      }
+      b = std::move(read[static_cast<std::size_t>(s.block)]);
+      if (bc.dims && !(dims_of(bc) == b.dims())) {
+        throw core::InputError(fmt::format("{}: dims [{}, {}, {}] differ from the Plot3D block's {} x {} x {}", what,
+                                           (*bc.dims)[0], (*bc.dims)[1], (*bc.dims)[2], b.dims().ni, b.dims().nj,
+                                           b.dims().nk));
+      }
+      grid::Block named(bc.name, b.dims(), g);
+      named.periodic() = b.periodic();
+      named.x() = b.x(), named.y() = b.y(), named.z() = b.z();
+      b = std::move(named);
+    }
+    // Body and wing blocks are generated in their own frames: place them by the flier's pose.
+    if (flier && bc.attached_to != "none") {
+      const kinematics::FrameMotion& f =
+          bc.attached_to == "body" ? pose.body : (bc.attached_to == "right_wing" ? pose.right_wing : pose.left_wing);
+      transform(b, f.R, f.p / c_m);
+    }
+    b.compute_metrics();
+    blocks.push_back(std::move(b));
+  }
+  return blocks;
+}
+
+std::vector<grid::Quality> check_grids(const config::CaseConfig& c, const config::Derived& d,
+                                       const std::vector<grid::Block>& blocks) {
+  std::vector<grid::Quality> out;
+  for (std::size_t n = 0; n < blocks.size(); ++n) {
+    const bool wall = c.grid->blocks[n].boundaries.kmin.type == "wall";
+    out.push_back(grid::assess(blocks[n], wall, d.reynolds));
+    grid::require_positive_volumes(blocks[n], out.back());
+  }
+  return out;
+}
+
+}  // namespace freeflight::app
