@@ -188,15 +188,7 @@ struct Sampled {
 constexpr double kArcR = 0.9464435, kArcX0 = -0.2447699, kArcZ0 = -0.9301255;
 constexpr double kHeadX = 0.17, kHeadZ = -0.10, kHeadA = 0.0925, kHeadB = 0.135;
 
-double trunk_radius(double s) {
-  double s1 = 1.0 - (s + 0.08 * std::tanh(30.0 * s)) / (1.0 + 0.08 * std::tanh(30.0));
-  s1 = (s1 + 0.04 * std::tanh(60.0 * s1)) / (1.0 + 0.04 * std::tanh(60.0));
-  s1 = std::sin(1.2 * s1) / std::sin(1.2);
-  s1 = std::pow(std::max(s1, 0.0), 1.25);
-  const double x1 = 1.075 * s1;
-  const double r0 = x1 < 0.6333 ? -1.2990 * x1 * x1 + 0.9490 * x1 + 0.0267 : -2.1667 * x1 * x1 + 3.4661 * x1 - 1.2194;
-  return 0.8158996 * (1.0 + 0.6 * (1.0 - s) * (1.0 - s)) * std::max(r0, 0.0);
-}
+double trunk_radius(double s) { return kinematics::maeda_trunk_radius(s); }
 
 /// Point of the arc at trunk parameter s (0 head end, 1 tail end), x forward, z up.
 Vec3 arc_point(double s) {

@@ -72,24 +72,23 @@ double MaedaPlanform::tip() const {
   return best;
 }
 
+double maeda_trunk_radius(double s) {
+  double s1 = 1.0 - (s + 0.08 * std::tanh(30.0 * s)) / (1.0 + 0.08 * std::tanh(30.0));
+  s1 = (s1 + 0.04 * std::tanh(60.0 * s1)) / (1.0 + 0.04 * std::tanh(60.0));
+  s1 = std::sin(1.2 * s1) / std::sin(1.2);
+  s1 = std::pow(std::max(s1, 0.0), 1.25);
+  const double x1 = 1.075 * s1;
+  const double r0 = x1 < 0.6333 ? -1.2990 * x1 * x1 + 0.9490 * x1 + 0.0267 : -2.1667 * x1 * x1 + 3.4661 * x1 - 1.2194;
+  return 0.8158996 * (1.0 + 0.6 * (1.0 - s) * (1.0 - s)) * std::max(r0, 0.0);
+}
+
 double maeda_body_volume() {
   // Trunk: sections of radius R0(s) along a circular arc of radius 0.9464435 spanning 112 -> 53 deg.
   const double arc_length = 0.9464435 * (112.0 - 53.0) * kPi / 180.0;
-  auto section_radius = [](double s) {
-    double s1 = 1.0 - (s + 0.08 * std::tanh(30.0 * s)) / (1.0 + 0.08 * std::tanh(30.0));
-    s1 = (s1 + 0.04 * std::tanh(60.0 * s1)) / (1.0 + 0.04 * std::tanh(60.0));
-    s1 = std::sin(1.2 * s1) / std::sin(1.2);
-    s1 = std::pow(std::max(s1, 0.0), 1.25);
-    const double x1 = 1.075 * s1;
-    double r0 = x1 < 0.6333 ? -1.2990 * x1 * x1 + 0.9490 * x1 + 0.0267 : -2.1667 * x1 * x1 + 3.4661 * x1 - 1.2194;
-    r0 = std::max(r0, 0.0);
-    return 0.8158996 * (1.0 + 0.6 * (1.0 - s) * (1.0 - s)) * r0;
-  };
   constexpr int n = 20000;
   double trunk = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double s = (i + 0.5) / n;  // midpoint rule
-    const double r = section_radius(s);
+    const double r = maeda_trunk_radius((i + 0.5) / n);  // midpoint rule
     trunk += kPi * r * r;
   }
   trunk *= arc_length / n;

@@ -30,6 +30,10 @@ class MaedaPlanform {
   std::vector<double> m_a, m_b;
 };
 
+/// Radius (L_w) of the circular trunk section of Maeda's body at arc parameter s in [0, 1] (0 at the
+/// head end of the centreline arc, 1 at the tail end), method.md D.3.
+double maeda_trunk_radius(double s);
+
 /// Volume of Maeda's fruit-fly body (trunk of circular sections along the arc centreline, plus the head
 /// ellipsoid, their overlap neglected), in L_w^3.
 double maeda_body_volume();
