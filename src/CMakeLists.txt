@@ -34,8 +34,12 @@ freeflight_module(dynamics
   DEPS freeflight::core)
 
 freeflight_module(grid
-  SOURCES grid/block.cpp grid/generators.cpp grid/quality.cpp grid/plot3d.cpp
+  SOURCES grid/block.cpp grid/generators.cpp grid/quality.cpp grid/plot3d.cpp grid/locate.cpp
   DEPS freeflight::core freeflight::kinematics)
+
+freeflight_module(flow
+  SOURCES flow/flux.cpp flow/solver.cpp
+  DEPS freeflight::core freeflight::grid)
 
 freeflight_module(io
   SOURCES io/timeseries.cpp io/grid_file.cpp
@@ -43,9 +47,9 @@ freeflight_module(io
   PRIVATE_DEPS HDF5::HDF5 MPI::MPI_C)
 
 freeflight_module(app
-  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp app/grids.cpp
+  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp app/grids.cpp app/flow_run.cpp
   DEPS freeflight::core freeflight::parallel freeflight::config freeflight::kinematics freeflight::dynamics
-       freeflight::grid freeflight::io
+       freeflight::grid freeflight::flow freeflight::io
   PRIVATE_DEPS CLI11::CLI11 yaml-cpp)
 
 add_executable(freeflight app/main.cpp)

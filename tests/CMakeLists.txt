@@ -12,7 +12,14 @@ function(freeflight_unit_test name)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  set(env "")
+  if(CMAKE_BUILD_TYPE STREQUAL "asan" AND NOT T_LABELS STREQUAL "unit")
+    # The executable starts Open MPI, whose dlopen'ed components leak at exit (outside our code, and
+    # reported as "<unknown module>", which LeakSanitizer cannot suppress by name). The unit tests and
+    # the fuzzer keep leak detection on for our code.
+    set(env ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" ${env} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 freeflight_unit_test(unit_core
@@ -31,6 +38,10 @@ freeflight_unit_test(unit_grid
   SOURCES unit/grid/test_grid.cpp
   LIBS freeflight::grid)
 
+freeflight_unit_test(unit_flow
+  SOURCES unit/flow/test_flux.cpp unit/flow/test_solver.cpp
+  LIBS freeflight::flow)
+
 freeflight_unit_test(unit_config
   SOURCES unit/config/test_loader.cpp unit/config/test_cases.cpp unit/config/test_derived.cpp
   LIBS freeflight::config)
@@ -41,6 +52,13 @@ freeflight_unit_test(cli_tests
   LIBS freeflight::core
   LABELS cli)
 add_dependencies(cli_tests freeflight)
+
+# Published data at stated tolerances, through the executable (label `validation`).
+freeflight_unit_test(validation_tests
+  SOURCES validation/test_cavity.cpp
+  LIBS freeflight::core
+  LABELS validation)
+add_dependencies(validation_tests freeflight)
 
 # The same executable under mpiexec at 2 ranks (label `mpi`).
 set(FREEFLIGHT_MPIEXEC ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --allow-run-as-root)
@@ -54,3 +72,6 @@ add_test(NAME mpi_bad_case_2_ranks
           ${FREEFLIGHT_MPIEXEC} $<TARGET_FILE:freeflight> ${PROJECT_SOURCE_DIR}/cases/drosophila/tethered.yaml
           --dry-run --set fluid.kinematic_viscosity=-1 --output ${PROJECT_BINARY_DIR}/test-tmp/mpi_bad)
 set_tests_properties(mpi_dry_run_2_ranks mpi_bad_case_2_ranks PROPERTIES LABELS mpi TIMEOUT 120)
+if(CMAKE_BUILD_TYPE STREQUAL "asan")
+  set_tests_properties(mpi_dry_run_2_ranks mpi_bad_case_2_ranks PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

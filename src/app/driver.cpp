@@ -1,4 +1,5 @@
 #include "freeflight/app/driver.hpp"
+#include "freeflight/app/flow_run.hpp"
 #include "freeflight/app/grids.hpp"
 #include "freeflight/grid/plot3d.hpp"
 #include "freeflight/io/grid_file.hpp"
@@ -162,6 +163,7 @@ int run(const CliOptions& options) {
   if (cfg.case_.type == "rigid_body" || (cfg.case_.type == "flier" && no_fluid)) {
     return run_without_fluid(cfg, derived, out_dir);
   }
+  if (cfg.case_.type == "flow") return run_flow(cfg, derived, blocks, out_dir);
   throw core::InputError(fmt::format(
       "running '{}' cases with the flow solver is not implemented yet in freeflight {} (this version runs "
       "rigid_body cases, fliers with dynamics.aerodynamics none or constant, and `freeflight kinematics`; "

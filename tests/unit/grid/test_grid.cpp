@@ -9,6 +9,7 @@
 
 #include "freeflight/core/error.hpp"
 #include "freeflight/grid/generators.hpp"
+#include "freeflight/grid/locate.hpp"
 #include "freeflight/grid/plot3d.hpp"
 #include "freeflight/grid/quality.hpp"
 #include "freeflight/kinematics/geometry.hpp"
@@ -241,4 +242,27 @@ TEST(Block, RigidGridVelocityAndContiguousLayout) {
   EXPECT_EQ(b.index(1, 0, 0) - b.index(0, 0, 0), 1u);
   EXPECT_EQ(b.index(0, 1, 0) - b.index(0, 0, 0), static_cast<std::size_t>(b.ext_i()));
   EXPECT_EQ(b.x().size(), static_cast<std::size_t>((9 + 4) * (7 + 4) * (5 + 4)));
+}
+
+TEST(Locate, TrilinearWeightsReproduceLinearFields) {
+  const Block b = perturbed_block(9, 6);
+  // A linear field interpolates exactly (method.md E.5, 6) at points inside the block.
+  auto f = [](const Vec3& p) { return 1.0 + 2.0 * p.x() - 0.5 * p.y() + 3.0 * p.z(); };
+  for (const Vec3& target : {Vec3(0.41, 0.37, 0.52), Vec3(0.2, 0.6, 0.3), Vec3(0.75, 0.25, 0.45)}) {
+    const auto cp = locate(b, target);
+    ASSERT_TRUE(cp.has_value());
+    const auto w = cp->weights();
+    double value = 0.0, sum = 0.0;
+    Vec3 x = Vec3::Zero();
+    for (int m = 0; m < 8; ++m) {
+      const Vec3 c = b.point(cp->cell[0] + (m & 1), cp->cell[1] + ((m >> 1) & 1), cp->cell[2] + ((m >> 2) & 1));
+      x += w[m] * c;
+      value += w[m] * f(c);
+      sum += w[m];
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-14);
+    EXPECT_LT((x - target).norm(), 1e-12);  // the weights reproduce the position ...
+    EXPECT_NEAR(value, f(target), 1e-12);   // ... and so any linear field
+  }
+  EXPECT_FALSE(locate(b, Vec3(5.0, 5.0, 5.0)).has_value());
 }

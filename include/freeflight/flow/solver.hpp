@@ -1,0 +1,106 @@
+// The pseudo-compressibility Navier-Stokes solver on one structured block (method.md A): node-based
+// finite differences in conservative form, Roe flux-difference splitting with MUSCL (kappa) on the
+// primitive variables, Laplacian viscous terms with cross derivatives, dual time stepping (BDF2 after
+// a BDF1 start, or pseudo-time only for steady problems), LU-SGS sweeps with local pseudo-time steps.
+// Every point carries an iblank; only field points are solved. Non-dimensional (rho = 1, nu = 1/Re).
+//
+// Status: one block, one rank, fixed grids. Boundary types wall, farfield, inlet, outlet, slip,
+// symmetry and periodic; overset and axis faces, moving grids and MPI decomposition come later
+// (the constructor refuses what it cannot do).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "freeflight/flow/flux.hpp"
+#include "freeflight/grid/block.hpp"
+
+namespace freeflight::flow {
+
+/// Boundary types of a block face.
+enum class BcType { kWall, kFarfield, kInlet, kOutlet, kSlip, kPeriodic };
+
+/// One face's condition (non-dimensional values).
+struct FaceBc {
+  BcType type = BcType::kFarfield;
+  Vec3 velocity = Vec3::Zero();   ///< wall or inlet velocity
+  double pressure = 0.0;          ///< farfield / outlet pressure
+  double angular_frequency = 0.0; ///< > 0: velocity * cos(omega t)
+};
+
+/// Numerical parameters.
+struct FlowParams {
+  double beta = 10.0;
+  double cfl = 50.0;
+  double nu = 0.01;  ///< 1 / Re
+  double kappa = 1.0 / 3.0;
+  std::string limiter = "none";  ///< none, minmod, van_albada
+  int max_subiterations = 50;
+  double residual_drop = 1e-3;
+  double divergence_tolerance = 1e-4;
+};
+
+/// Point classes of the overset method (design.md): solved, blanked out, or set from a donor.
+enum Iblank : std::int8_t { kHole = 0, kField = 1, kFringe = -1 };
+
+/// What one pseudo-time iteration or one physical step ended with.
+struct IterationStats {
+  int iterations = 0;
+  std::array<double, 4> residual{};  ///< RMS of R*/V per equation (p, u, v, w) at the last iteration
+  double relative_residual = 0.0;    ///< L2 of R*/V at the last iteration over that of the first
+  double max_divergence = 0.0;       ///< max |div u| (the continuity residual / beta V)
+  std::array<int, 3> worst{};        ///< where the divergence is largest
+  bool converged = false;
+};
+
+/// Solver state on one block.
+class BlockSolver {
+ public:
+  /// Throws core::InputError for a face type this version cannot treat.
+  BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& faces, const FlowParams& params);
+
+  /// Sets every point to q0 (and the previous time levels), then applies the boundary conditions.
+  void initialize(const State& q0, double t);
+
+  /// Pseudo-time iterations on the steady equations until the residual L2 has fallen by `tolerance`
+  /// relative to the first iteration, or `max_iterations`. Calls `monitor` every `every` iterations.
+  IterationStats solve_steady(int max_iterations, double tolerance, int every = 0,
+                              const std::function<void(const IterationStats&)>& monitor = {});
+
+  /// One physical step to t_new = t + dt: sub-iterations until the residual has dropped by
+  /// residual_drop and max |div u| < divergence_tolerance, or max_subiterations.
+  IterationStats step(double dt, double t_new);
+
+  /// Primitive state at a point.
+  State q(int i, int j, int k) const;
+  const grid::Block& block() const { return m_block; }
+  std::vector<std::int8_t>& iblank() { return m_iblank; }
+  /// Throws core::DivergedError naming the worst point when the state is not finite.
+  void check_finite(std::int64_t step) const;
+
+ private:
+  void apply_bcs(double t);
+  void compute_residual();
+  void add_time_terms();
+  IterationStats iterate(bool unsteady);
+  void lusgs();
+  bool active(int i, int j, int k) const { return m_active[m_block.index(i, j, k)] != 0; }
+
+  grid::Block m_block;
+  std::array<FaceBc, 6> m_faces;
+  FlowParams m_p;
+  std::array<std::vector<double>, 4> m_q, m_qn, m_qnm1, m_res, m_dq;
+  std::array<std::array<std::vector<double>, 3>, 3> m_S;  ///< area vectors per direction, ghosts filled
+  std::array<std::vector<double>, 3> m_kt;                ///< grid terms per direction
+  std::vector<double> m_vol;
+  std::vector<std::int8_t> m_iblank, m_active;
+  std::array<bool, 3> m_periodic{false, false, false};
+  double m_t = 0.0, m_dt = 0.0;
+  int m_levels = 0;  ///< previous time levels available (BDF1 with one, BDF2 with two)
+  std::size_t m_pressure_reference = static_cast<std::size_t>(-1);  ///< point where p = 0 in a closed domain
+};
+
+}  // namespace freeflight::flow

@@ -1,0 +1,465 @@
+#include "freeflight/flow/solver.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "freeflight/core/error.hpp"
+
+namespace freeflight::flow {
+namespace {
+
+constexpr int kStep[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+
+/// MUSCL limiter applied to the two one-sided differences (1 = unlimited kappa scheme).
+double limited(const std::string& limiter, double a, double b) {
+  if (limiter == "minmod") return (a * b <= 0) ? 0.0 : (std::abs(a) < std::abs(b) ? a : b);
+  if (limiter == "van_albada") {
+    constexpr double eps = 1e-12;
+    return (a * b <= 0) ? 0.0 : (a * (b * b + eps) + b * (a * a + eps)) / (a * a + b * b + 2 * eps);
+  }
+  return std::numeric_limits<double>::quiet_NaN();  // marker: unlimited
+}
+
+}  // namespace
+
+BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& faces, const FlowParams& params)
+    : m_block(block), m_faces(faces), m_p(params) {
+  if (m_block.ghosts() < 2) throw core::InputError("the flow solver needs at least 2 ghost layers");
+  const std::size_t N = m_block.size();
+  for (auto* set : {&m_q, &m_qn, &m_qnm1, &m_res, &m_dq})
+    for (auto& a : *set) a.assign(N, 0.0);
+  m_vol = m_block.metrics().volume;
+  const std::array<const std::array<std::vector<double>, 3>*, 3> S = {
+      &m_block.metrics().s_xi, &m_block.metrics().s_eta, &m_block.metrics().s_zeta};
+  for (int d = 0; d < 3; ++d) {
+    m_S[d] = *S[d];
+    m_kt[d].assign(N, 0.0);  // fixed grids: x_t = 0
+    m_periodic[d] = faces[2 * d].type == BcType::kPeriodic;
+    if (m_periodic[d] != (faces[2 * d + 1].type == BcType::kPeriodic)) {
+      throw core::InputError(fmt::format("block '{}': a periodic face needs a periodic opposite face", block.name()));
+    }
+  }
+  // Metrics exist on the real points (two nested differences); give the ghost band the values of its
+  // periodic partner or of the nearest real point, so that face fluxes next to boundaries have metrics.
+  const grid::Dims n = m_block.dims();
+  const int g = m_block.ghosts(), ext[3] = {n.ni, n.nj, n.nk};
+  auto fill = [&](std::vector<double>& a) {
+    for (int d = 0; d < 3; ++d)
+      for (int k = -g; k < n.nk + g; ++k)
+        for (int j = -g; j < n.nj + g; ++j)
+          for (int i = -g; i < n.ni + g; ++i) {
+            int idx[3] = {i, j, k};
+            const int c = idx[d];
+            if (c >= 0 && c < ext[d]) continue;
+            int src[3] = {i, j, k};
+            if (m_periodic[d]) {
+              src[d] = c < 0 ? c + ext[d] - 1 : c - ext[d] + 1;
+            } else {
+              src[d] = c < 0 ? 0 : ext[d] - 1;
+            }
+            a[m_block.index(i, j, k)] = a[m_block.index(src[0], src[1], src[2])];
+          }
+  };
+  fill(m_vol);
+  for (auto& dir : m_S)
+    for (auto& a : dir) fill(a);
+  m_iblank.assign(N, kField);
+  bool closed = true;
+  for (const auto& f : faces) closed = closed && f.type != BcType::kFarfield && f.type != BcType::kOutlet;
+  if (closed) {
+    // The middle of the first non-periodic face.
+    for (int f = 0; f < 6; ++f) {
+      if (faces[f].type == BcType::kPeriodic) continue;
+      const int d = f / 2;
+      int idx[3] = {n.ni / 2, n.nj / 2, n.nk / 2};
+      idx[d] = f % 2 == 0 ? 0 : ext[d] - 1;
+      for (int e = 0; e < 3; ++e)
+        if (m_periodic[e]) idx[e] = 0;
+      m_pressure_reference = m_block.index(idx[0], idx[1], idx[2]);
+      break;
+    }
+  }
+  // Solved points: not on a boundary face (their values come from the condition), except across a
+  // periodic seam, where plane 0 is solved and plane n-1 is its copy.
+  m_active.assign(N, 0);
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) {
+        const int idx[3] = {i, j, k};
+        bool on = true;
+        for (int d = 0; d < 3; ++d) {
+          if (m_periodic[d]) {
+            on = on && idx[d] < ext[d] - 1;
+          } else {
+            on = on && idx[d] > 0 && idx[d] < ext[d] - 1;
+          }
+        }
+        m_active[m_block.index(i, j, k)] = on ? 1 : 0;
+      }
+}
+
+State BlockSolver::q(int i, int j, int k) const {
+  const std::size_t n = m_block.index(i, j, k);
+  return State(m_q[0][n], m_q[1][n], m_q[2][n], m_q[3][n]);
+}
+
+void BlockSolver::initialize(const State& q0, double t) {
+  for (int c = 0; c < 4; ++c) {
+    std::fill(m_q[c].begin(), m_q[c].end(), q0[c]);
+    m_qn[c] = m_q[c];
+    m_qnm1[c] = m_q[c];
+  }
+  m_t = t;
+  m_levels = 1;
+  apply_bcs(t);
+}
+
+void BlockSolver::apply_bcs(double t) {
+  const grid::Dims n = m_block.dims();
+  const int g = m_block.ghosts(), ext[3] = {n.ni, n.nj, n.nk};
+  auto at = [&](int d, int layer, int a, int b) {  // point on plane `layer` along d, (a, b) along the others
+    int idx[3];
+    idx[d] = layer;
+    idx[(d + 1) % 3] = a;
+    idx[(d + 2) % 3] = b;
+    return m_block.index(idx[0], idx[1], idx[2]);
+  };
+  // Periodic seams first, then the other faces; stationary walls last so that they own shared edges
+  // (the cavity's lid corners belong to the side walls).
+  std::vector<int> order;
+  for (int f = 0; f < 6; ++f)
+    if (m_faces[f].type == BcType::kPeriodic) order.push_back(f);
+  for (int f = 0; f < 6; ++f) {
+    const auto& b = m_faces[f];
+    if (b.type != BcType::kPeriodic && !(b.type == BcType::kWall && b.velocity.squaredNorm() == 0)) order.push_back(f);
+  }
+  for (int f = 0; f < 6; ++f) {
+    const auto& b = m_faces[f];
+    if (b.type == BcType::kWall && b.velocity.squaredNorm() == 0) order.push_back(f);
+  }
+  for (int f : order) {
+    const int d = f / 2;
+    const bool high = f % 2 == 1;
+    const int na = ext[(d + 1) % 3], nb = ext[(d + 2) % 3];
+    const FaceBc& bc = m_faces[f];
+    const double osc = bc.angular_frequency > 0 ? std::cos(bc.angular_frequency * t) : 1.0;
+    const Vec3 vel = bc.velocity * osc;
+    for (int b = -g; b < nb + g; ++b)
+      for (int a = -g; a < na + g; ++a) {
+        if (bc.type == BcType::kPeriodic) {
+          if (high) continue;  // both faces done together
+          const int P = ext[d] - 1;  // period in points (seam stored twice)
+          const std::size_t last = at(d, P, a, b), first = at(d, 0, a, b);
+          for (int c = 0; c < 4; ++c) m_q[c][last] = m_q[c][first];
+          for (int m = 1; m <= g; ++m) {
+            const std::size_t lo = at(d, -m, a, b), lo_src = at(d, P - m, a, b);
+            const std::size_t hi = at(d, P + m, a, b), hi_src = at(d, m, a, b);
+            for (int c = 0; c < 4; ++c) m_q[c][lo] = m_q[c][lo_src], m_q[c][hi] = m_q[c][hi_src];
+          }
+          continue;
+        }
+        const int edge = high ? ext[d] - 1 : 0, inward = high ? -1 : 1;
+        const std::size_t nb0 = at(d, edge, a, b), nb1 = at(d, edge + inward, a, b), nb2 = at(d, edge + 2 * inward, a, b);
+        // Boundary point.
+        switch (bc.type) {
+          case BcType::kWall:
+            m_q[1][nb0] = vel.x(), m_q[2][nb0] = vel.y(), m_q[3][nb0] = vel.z();
+            m_q[0][nb0] = (4.0 * m_q[0][nb1] - m_q[0][nb2]) / 3.0;  // dp/dn = 0, second order
+            break;
+          case BcType::kInlet:
+            m_q[1][nb0] = vel.x(), m_q[2][nb0] = vel.y(), m_q[3][nb0] = vel.z();
+            m_q[0][nb0] = m_q[0][nb1];
+            break;
+          case BcType::kFarfield:  // the paper: zero-gradient velocity; the pressure held at p_infinity
+            for (int c = 1; c < 4; ++c) m_q[c][nb0] = m_q[c][nb1];
+            m_q[0][nb0] = bc.pressure;
+            break;
+          case BcType::kOutlet:
+            for (int c = 1; c < 4; ++c) m_q[c][nb0] = m_q[c][nb1];
+            m_q[0][nb0] = bc.pressure;
+            break;
+          case BcType::kSlip: {
+            int idx0[3], idx1[3];
+            (void)idx0, (void)idx1;
+            const Vec3 S(m_S[d][0][nb0], m_S[d][1][nb0], m_S[d][2][nb0]);
+            const Vec3 nrm = S.norm() > 0 ? S.normalized() : Vec3::UnitX();
+            Vec3 u(m_q[1][nb1], m_q[2][nb1], m_q[3][nb1]);
+            u -= u.dot(nrm) * nrm;
+            m_q[1][nb0] = u.x(), m_q[2][nb0] = u.y(), m_q[3][nb0] = u.z();
+            m_q[0][nb0] = m_q[0][nb1];
+            break;
+          }
+          case BcType::kPeriodic:
+            break;
+        }
+        // Ghost layers: reflect the interior about the boundary value (Dirichlet) or copy (zero gradient).
+        for (int m = 1; m <= g; ++m) {
+          const std::size_t gh = at(d, edge - m * inward, a, b), in = at(d, edge + m * inward, a, b);
+          const bool dirichlet_u = bc.type == BcType::kWall || bc.type == BcType::kInlet;
+          const bool dirichlet_p = bc.type == BcType::kFarfield || bc.type == BcType::kOutlet;
+          for (int c = 1; c < 4; ++c) m_q[c][gh] = dirichlet_u ? 2.0 * m_q[c][nb0] - m_q[c][in] : m_q[c][nb0];
+          m_q[0][gh] = dirichlet_p ? 2.0 * m_q[0][nb0] - m_q[0][in] : m_q[0][in];
+        }
+      }
+  }
+  // A closed domain (no face that holds the pressure) fixes p at one boundary point: otherwise the
+  // discrete continuity fluxes through the boundary half-cells cannot balance exactly and the pressure
+  // level drifts forever (the compatibility condition; method.md A.7: "fix p at one point").
+  if (m_pressure_reference != static_cast<std::size_t>(-1)) m_q[0][m_pressure_reference] = 0.0;
+}
+
+void BlockSolver::compute_residual() {
+  const grid::Dims n = m_block.dims();
+  const std::size_t N = m_block.size();
+  for (auto& r : m_res) std::fill(r.begin(), r.end(), 0.0);
+  const double beta = m_p.beta, nu = m_p.nu, kappa = m_p.kappa;
+  const bool unlimited = m_p.limiter == "none";
+  auto qat = [&](std::size_t p) { return State(m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]); };
+  (void)N;
+  for (int d = 0; d < 3; ++d) {
+    const int* s = kStep[d];
+    const int ext[3] = {n.ni, n.nj, n.nk};
+    // Faces between a and a+1 along d, a = -1 .. n-1: every solved point gets both of its faces.
+    int lo[3] = {0, 0, 0}, hi[3] = {n.ni, n.nj, n.nk};
+    lo[d] = -1;
+    hi[d] = ext[d];
+    for (int k = lo[2]; k < hi[2]; ++k)
+      for (int j = lo[1]; j < hi[1]; ++j)
+        for (int i = lo[0]; i < hi[0]; ++i) {
+          const int i1 = i + s[0], j1 = j + s[1], k1 = k + s[2];
+          const std::size_t pm = m_block.index(i - s[0], j - s[1], k - s[2]), p0 = m_block.index(i, j, k),
+                            p1 = m_block.index(i1, j1, k1), p2 = m_block.index(i1 + s[0], j1 + s[1], k1 + s[2]);
+          const bool own0 = m_active[p0] != 0, own1 = m_active[p1] != 0;
+          if (!own0 && !own1) continue;
+          // MUSCL reconstruction of the primitive variables to the face.
+          const State qm = qat(pm), q0 = qat(p0), q1 = qat(p1), q2 = qat(p2);
+          State qL, qR;
+          for (int c = 0; c < 4; ++c) {
+            const double dm = q0[c] - qm[c], dc = q1[c] - q0[c], dp = q2[c] - q1[c];
+            if (unlimited) {
+              qL[c] = q0[c] + 0.25 * ((1 - kappa) * dm + (1 + kappa) * dc);
+              qR[c] = q1[c] - 0.25 * ((1 - kappa) * dp + (1 + kappa) * dc);
+            } else {
+              qL[c] = q0[c] + 0.25 * ((1 - kappa) * limited(m_p.limiter, dm, dc) + (1 + kappa) * limited(m_p.limiter, dc, dm));
+              qR[c] = q1[c] - 0.25 * ((1 - kappa) * limited(m_p.limiter, dp, dc) + (1 + kappa) * limited(m_p.limiter, dc, dp));
+            }
+          }
+          FaceMetric fm;
+          fm.k = 0.5 * Vec3(m_S[d][0][p0] + m_S[d][0][p1], m_S[d][1][p0] + m_S[d][1][p1], m_S[d][2][p0] + m_S[d][2][p1]);
+          fm.kt = 0.5 * (m_kt[d][p0] + m_kt[d][p1]);
+          State F = roe_flux(qL, qR, fm, beta);
+          // Viscous momentum flux, Laplacian form with the cross derivatives.
+          const double vol = 0.5 * (m_vol[p0] + m_vol[p1]);
+          for (int e = 0; e < 3; ++e) {
+            const Vec3 Se = e == d ? fm.k
+                                   : 0.5 * Vec3(m_S[e][0][p0] + m_S[e][0][p1], m_S[e][1][p0] + m_S[e][1][p1],
+                                                m_S[e][2][p0] + m_S[e][2][p1]);
+            const double g = nu * fm.k.dot(Se) / vol;
+            if (g == 0.0) continue;
+            const int* t = kStep[e];
+            for (int c = 1; c < 4; ++c) {
+              double grad;
+              if (e == d) {
+                grad = m_q[c][p1] - m_q[c][p0];
+              } else {
+                grad = 0.25 * (m_q[c][m_block.index(i + t[0], j + t[1], k + t[2])] +
+                               m_q[c][m_block.index(i1 + t[0], j1 + t[1], k1 + t[2])] -
+                               m_q[c][m_block.index(i - t[0], j - t[1], k - t[2])] -
+                               m_q[c][m_block.index(i1 - t[0], j1 - t[1], k1 - t[2])]);
+              }
+              F[c] -= g * grad;
+            }
+          }
+          for (int c = 0; c < 4; ++c) {
+            if (own0) m_res[c][p0] += F[c];
+            if (own1) m_res[c][p1] -= F[c];
+          }
+        }
+  }
+}
+
+void BlockSolver::add_time_terms() {
+  if (m_dt <= 0) return;
+  const bool bdf2 = m_levels >= 2;
+  const double c0 = bdf2 ? 1.5 : 1.0, c1 = bdf2 ? 2.0 : 1.0, c2 = bdf2 ? 0.5 : 0.0;
+  for (std::size_t p = 0; p < m_block.size(); ++p) {
+    if (!m_active[p]) continue;
+    const double f = m_vol[p] / m_dt;
+    for (int c = 1; c < 4; ++c) m_res[c][p] += f * (c0 * m_q[c][p] - c1 * m_qn[c][p] + c2 * m_qnm1[c][p]);
+  }
+}
+
+void BlockSolver::lusgs() {
+  const grid::Dims n = m_block.dims();
+  const double beta = m_p.beta, nu = m_p.nu;
+  const bool unsteady = m_dt > 0;
+  const double time_coef = unsteady ? (m_levels >= 2 ? 1.5 : 1.0) / m_dt : 0.0;
+  const std::size_t N = m_block.size();
+  std::vector<double> rho_sum(N, 0.0), rho_v(N, 0.0);
+  std::array<std::vector<double>, 3> rho;
+  for (auto& r : rho) r.assign(N, 0.0);
+  auto metric = [&](int d, std::size_t p) {
+    return FaceMetric{Vec3(m_S[d][0][p], m_S[d][1][p], m_S[d][2][p]), m_kt[d][p]};
+  };
+  auto qat = [&](std::size_t p) { return State(m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]); };
+  for (std::size_t p = 0; p < N; ++p) {
+    if (m_vol[p] <= 0) continue;
+    for (int d = 0; d < 3; ++d) {
+      const FaceMetric fm = metric(d, p);
+      rho[d][p] = spectral_radius(qat(p), fm, beta);
+      const double rv = nu * fm.k.squaredNorm() / m_vol[p];
+      rho_v[p] += 2.0 * rv;
+      rho_sum[p] += rho[d][p];
+    }
+  }
+  // D = V/dtau + I_m V c/dt + sum(rho) (+ 2 rho_v on momentum); dtau = CFL V / sum(rho + 2 rho_v).
+  auto diag = [&](std::size_t p, int c) {
+    const double spec = rho_sum[p] + rho_v[p];
+    const double inv_dtau = spec / m_p.cfl;
+    double D = inv_dtau + rho_sum[p];
+    if (c > 0) D += rho_v[p] + time_coef * m_vol[p];
+    return D;
+  };
+  auto neighbour_term = [&](int d, std::size_t nb, double sign, const State& dqn) {
+    // (A +- rho I)/2 dq at the neighbour, plus the viscous radius on the momentum components.
+    const FaceMetric fm = metric(d, nb);
+    State r = 0.5 * (flux_jacobian(qat(nb), fm, beta) * dqn + sign * rho[d][nb] * dqn);
+    const double rv = nu * fm.k.squaredNorm() / m_vol[nb];
+    for (int c = 1; c < 4; ++c) r[c] += sign * rv * dqn[c];
+    return r;
+  };
+  for (auto& a : m_dq) std::fill(a.begin(), a.end(), 0.0);
+  auto dq_at = [&](std::size_t p) { return State(m_dq[0][p], m_dq[1][p], m_dq[2][p], m_dq[3][p]); };
+  // Forward sweep.
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) {
+        const std::size_t p = m_block.index(i, j, k);
+        if (!m_active[p] || m_iblank[p] != kField) continue;
+        State rhs(-m_res[0][p], -m_res[1][p], -m_res[2][p], -m_res[3][p]);
+        for (int d = 0; d < 3; ++d) {
+          const int* s = kStep[d];
+          const std::size_t nb = m_block.index(i - s[0], j - s[1], k - s[2]);
+          if (!m_active[nb]) continue;
+          rhs += neighbour_term(d, nb, +1.0, dq_at(nb));
+        }
+        for (int c = 0; c < 4; ++c) m_dq[c][p] = rhs[c] / diag(p, c);
+      }
+  // Backward sweep.
+  for (int k = n.nk - 1; k >= 0; --k)
+    for (int j = n.nj - 1; j >= 0; --j)
+      for (int i = n.ni - 1; i >= 0; --i) {
+        const std::size_t p = m_block.index(i, j, k);
+        if (!m_active[p] || m_iblank[p] != kField) continue;
+        State corr = State::Zero();
+        for (int d = 0; d < 3; ++d) {
+          const int* s = kStep[d];
+          const std::size_t nb = m_block.index(i + s[0], j + s[1], k + s[2]);
+          if (!m_active[nb]) continue;
+          corr += neighbour_term(d, nb, -1.0, dq_at(nb));
+        }
+        for (int c = 0; c < 4; ++c) m_dq[c][p] -= corr[c] / diag(p, c);
+      }
+  for (std::size_t p = 0; p < N; ++p) {
+    if (!m_active[p] || m_iblank[p] != kField) continue;
+    for (int c = 0; c < 4; ++c) m_q[c][p] += m_dq[c][p];
+  }
+}
+
+IterationStats BlockSolver::iterate(bool unsteady) {
+  (void)unsteady;
+  compute_residual();
+  add_time_terms();
+  IterationStats st;
+  const grid::Dims n = m_block.dims();
+  double sum[4] = {0, 0, 0, 0};
+  long long count = 0;
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) {
+        const std::size_t p = m_block.index(i, j, k);
+        if (!m_active[p] || m_iblank[p] != kField) continue;
+        ++count;
+        for (int c = 0; c < 4; ++c) {
+          const double r = m_res[c][p] / m_vol[p];
+          sum[c] += r * r;
+        }
+        const double div = std::abs(m_res[0][p]) / (m_p.beta * m_vol[p]);
+        if (div > st.max_divergence) st.max_divergence = div, st.worst = {i, j, k};
+      }
+  for (int c = 0; c < 4; ++c) st.residual[c] = std::sqrt(sum[c] / std::max<long long>(count, 1));
+  lusgs();
+  apply_bcs(m_t);
+  return st;
+}
+
+IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, int every,
+                                         const std::function<void(const IterationStats&)>& monitor) {
+  m_dt = 0.0;
+  IterationStats st;
+  double first = 0.0;
+  for (int it = 1; it <= max_iterations; ++it) {
+    IterationStats s = iterate(false);
+    const double norm = std::sqrt(s.residual[0] * s.residual[0] / (m_p.beta * m_p.beta) + s.residual[1] * s.residual[1] +
+                                  s.residual[2] * s.residual[2] + s.residual[3] * s.residual[3]);
+    if (it == 1) first = norm > 0 ? norm : 1.0;
+    s.iterations = it;
+    s.relative_residual = norm / first;
+    s.converged = s.relative_residual < tolerance;
+    st = s;
+    if (!std::isfinite(norm)) {
+      check_finite(it);
+      throw core::DivergedError(fmt::format("block '{}': the residual is not finite at iteration {}", m_block.name(), it));
+    }
+    if (monitor && every > 0 && (it % every == 0 || s.converged)) monitor(s);
+    if (s.converged) break;
+  }
+  return st;
+}
+
+IterationStats BlockSolver::step(double dt, double t_new) {
+  m_dt = dt;
+  m_t = t_new;
+  apply_bcs(t_new);  // boundary values of the new time level
+  IterationStats st;
+  double first = 0.0;
+  for (int it = 1; it <= m_p.max_subiterations; ++it) {
+    IterationStats s = iterate(true);
+    const double norm = std::sqrt(s.residual[0] * s.residual[0] / (m_p.beta * m_p.beta) + s.residual[1] * s.residual[1] +
+                                  s.residual[2] * s.residual[2] + s.residual[3] * s.residual[3]);
+    if (it == 1) first = norm > 0 ? norm : 1.0;
+    s.iterations = it;
+    s.relative_residual = norm / first;
+    s.converged = s.relative_residual < m_p.residual_drop && s.max_divergence < m_p.divergence_tolerance;
+    st = s;
+    if (!std::isfinite(norm)) {
+      check_finite(it);
+      throw core::DivergedError(fmt::format("block '{}': the residual is not finite at sub-iteration {}", m_block.name(), it));
+    }
+    if (s.converged) break;
+  }
+  m_qnm1 = m_qn;
+  m_qn = m_q;
+  m_levels = std::min(m_levels + 1, 2);
+  return st;
+}
+
+void BlockSolver::check_finite(std::int64_t step) const {
+  const grid::Dims n = m_block.dims();
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) {
+        const std::size_t p = m_block.index(i, j, k);
+        for (int c = 0; c < 4; ++c) {
+          if (!std::isfinite(m_q[c][p])) {
+            throw core::DivergedError(fmt::format("the flow diverged at step {}: block '{}', point (i, j, k) = ({}, {}, {}) "
+                                                  "(1-based) has {} = {}",
+                                                  step, m_block.name(), i + 1, j + 1, k + 1, "puvw"[c], m_q[c][p]));
+          }
+        }
+      }
+}
+
+}  // namespace freeflight::flow

@@ -1,0 +1,58 @@
+#include "freeflight/grid/locate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace freeflight::grid {
+
+std::array<double, 8> CellPoint::weights() const {
+  const double u = uvw.x(), v = uvw.y(), w = uvw.z();
+  return {(1 - u) * (1 - v) * (1 - w), u * (1 - v) * (1 - w), (1 - u) * v * (1 - w), u * v * (1 - w),
+          (1 - u) * (1 - v) * w,       u * (1 - v) * w,       (1 - u) * v * w,       u * v * w};
+}
+
+std::optional<CellPoint> locate(const Block& b, const Vec3& x) {
+  const Dims n = b.dims();
+  constexpr double kTol = 1e-9;
+  for (int k = 0; k + 1 < n.nk; ++k)
+    for (int j = 0; j + 1 < n.nj; ++j)
+      for (int i = 0; i + 1 < n.ni; ++i) {
+        Vec3 c[8];
+        Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+        for (int m = 0; m < 8; ++m) {
+          c[m] = b.point(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1));
+          lo = lo.cwiseMin(c[m]);
+          hi = hi.cwiseMax(c[m]);
+        }
+        const Vec3 pad = 1e-9 * (hi - lo).cwiseMax(Vec3::Constant(1e-300));
+        if ((x.array() < (lo - pad).array()).any() || (x.array() > (hi + pad).array()).any()) continue;
+        // Newton on X(u, v, w) = x from the cell centre.
+        Vec3 u(0.5, 0.5, 0.5);
+        for (int it = 0; it < 50; ++it) {
+          CellPoint cp{{i, j, k}, u};
+          const auto w = cp.weights();
+          Vec3 X = Vec3::Zero();
+          Mat3 J = Mat3::Zero();
+          for (int m = 0; m < 8; ++m) {
+            X += w[m] * c[m];
+            const double a = (m & 1) ? u.x() : 1 - u.x(), bb = ((m >> 1) & 1) ? u.y() : 1 - u.y(),
+                         cc = ((m >> 2) & 1) ? u.z() : 1 - u.z();
+            const double sa = (m & 1) ? 1 : -1, sb = ((m >> 1) & 1) ? 1 : -1, sc = ((m >> 2) & 1) ? 1 : -1;
+            J.col(0) += sa * bb * cc * c[m];
+            J.col(1) += a * sb * cc * c[m];
+            J.col(2) += a * bb * sc * c[m];
+          }
+          const Vec3 r = X - x;
+          if (std::abs(J.determinant()) < 1e-300) break;
+          const Vec3 step = J.partialPivLu().solve(r);
+          u -= step;
+          if (step.norm() < 1e-14) break;
+        }
+        if ((u.array() >= -kTol).all() && (u.array() <= 1 + kTol).all()) {
+          return CellPoint{{i, j, k}, u.cwiseMax(Vec3::Zero()).cwiseMin(Vec3::Ones())};
+        }
+      }
+  return std::nullopt;
+}
+
+}  // namespace freeflight::grid

@@ -1,0 +1,73 @@
+// The block solver: free-stream and quiescent preservation on a curvilinear block (the metric
+// identities at work), and a diverging run reported with its step, block and point.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "freeflight/core/error.hpp"
+#include "freeflight/flow/solver.hpp"
+
+using namespace freeflight;
+using flow::State;
+using flow::Vec3;
+
+namespace {
+/// A smooth curvilinear block (sheared and wavy), ghosts from the same mapping.
+grid::Block curvilinear(int n) {
+  grid::Block b("curved", {n, n + 2, n - 1}, 2);
+  for (int k = -2; k < b.dims().nk + 2; ++k)
+    for (int j = -2; j < b.dims().nj + 2; ++j)
+      for (int i = -2; i < b.dims().ni + 2; ++i) {
+        const double x = double(i) / (n - 1), y = double(j) / (n + 1), z = double(k) / (n - 2);
+        b.set_point(i, j, k, {x + 0.15 * std::sin(2.0 * y + 0.5) + 0.1 * z, y + 0.1 * std::sin(3.0 * x) * std::cos(z),
+                              z + 0.08 * std::cos(2.5 * x + y)});
+      }
+  b.compute_metrics();
+  return b;
+}
+
+double max_deviation(const flow::BlockSolver& s, const State& q0) {
+  double worst = 0.0;
+  const auto n = s.block().dims();
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) worst = std::max(worst, (s.q(i, j, k) - q0).cwiseAbs().maxCoeff());
+  return worst;
+}
+}  // namespace
+
+TEST(Solver, FreeStreamAndRestArePreservedOnACurvilinearBlock) {
+  const grid::Block b = curvilinear(13);
+  for (const State& q0 : {State(0.0, 1.0, 0.3, -0.2), State(0.25, 0.0, 0.0, 0.0)}) {
+    std::array<flow::FaceBc, 6> faces;
+    for (auto& f : faces) {
+      f.type = flow::BcType::kFarfield;  // zero-gradient velocity, p held
+      f.pressure = q0[0];
+    }
+    flow::FlowParams p;
+    p.nu = 0.01;
+    p.max_subiterations = 5;
+    flow::BlockSolver s(b, faces, p);
+    s.initialize(q0, 0.0);
+    for (int n = 1; n <= 50; ++n) s.step(0.05, 0.05 * n);
+    EXPECT_LT(max_deviation(s, q0), 1e-10) << q0.transpose();
+  }
+}
+
+TEST(Solver, UnsupportedFacesAndDivergenceAreReportedPlainly) {
+  const grid::Block b = curvilinear(9);
+  std::array<flow::FaceBc, 6> faces;
+  faces[0].type = flow::BcType::kPeriodic;  // without a periodic partner
+  EXPECT_THROW(flow::BlockSolver(b, faces, flow::FlowParams{}), core::InputError);
+  // An absurd state: the finite-value check names the point.
+  faces[0].type = flow::BcType::kFarfield;
+  flow::BlockSolver s(b, faces, flow::FlowParams{});
+  s.initialize(State(std::nan(""), 0, 0, 0), 0.0);
+  try {
+    s.check_finite(7);
+    FAIL() << "no error";
+  } catch (const core::DivergedError& e) {
+    EXPECT_NE(std::string(e.what()).find("the flow diverged at step 7: block 'curved', point (i, j, k)"), std::string::npos)
+        << e.what();
+  }
+}
