@@ -59,6 +59,10 @@ freeflight_unit_test(validation_tests
   LIBS freeflight::core
   LABELS validation)
 add_dependencies(validation_tests freeflight)
+freeflight_unit_test(validation_unsteady
+  SOURCES validation/test_unsteady.cpp
+  LIBS freeflight::flow
+  LABELS validation)
 
 # The same executable under mpiexec at 2 ranks (label `mpi`).
 set(FREEFLIGHT_MPIEXEC ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --allow-run-as-root)

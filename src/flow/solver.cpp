@@ -116,6 +116,25 @@ void BlockSolver::initialize(const State& q0, double t) {
   apply_bcs(t);
 }
 
+void BlockSolver::set_state(const std::function<State(const Vec3&)>& f, double t) {
+  for (std::size_t p = 0; p < m_block.size(); ++p) {
+    const State q = f(Vec3(m_block.x()[p], m_block.y()[p], m_block.z()[p]));
+    for (int c = 0; c < 4; ++c) m_q[c][p] = m_qn[c][p] = m_qnm1[c][p] = q[c];
+  }
+  m_t = t;
+  m_levels = 1;
+  apply_bcs(t);
+}
+
+double BlockSolver::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t p = 0; p < m_block.size(); ++p) {
+    if (!m_active[p]) continue;
+    e += 0.5 * (m_q[1][p] * m_q[1][p] + m_q[2][p] * m_q[2][p] + m_q[3][p] * m_q[3][p]) * m_vol[p];
+  }
+  return e;
+}
+
 void BlockSolver::apply_bcs(double t) {
   const grid::Dims n = m_block.dims();
   const int g = m_block.ghosts(), ext[3] = {n.ni, n.nj, n.nk};
@@ -297,8 +316,12 @@ void BlockSolver::lusgs() {
   const bool unsteady = m_dt > 0;
   const double time_coef = unsteady ? (m_levels >= 2 ? 1.5 : 1.0) / m_dt : 0.0;
   const std::size_t N = m_block.size();
-  std::vector<double> rho_sum(N, 0.0), rho_v(N, 0.0);
-  std::array<std::vector<double>, 3> rho;
+  // Work arrays kept between calls (allocating them every sweep cost more than the sweep).
+  std::vector<double>& rho_sum = m_work_rho_sum;
+  std::vector<double>& rho_v = m_work_rho_v;
+  auto& rho = m_work_rho;
+  rho_sum.assign(N, 0.0);
+  rho_v.assign(N, 0.0);
   for (auto& r : rho) r.assign(N, 0.0);
   auto metric = [&](int d, std::size_t p) {
     return FaceMetric{Vec3(m_S[d][0][p], m_S[d][1][p], m_S[d][2][p]), m_kt[d][p]};

@@ -65,6 +65,13 @@ class BlockSolver {
   /// Sets every point to q0 (and the previous time levels), then applies the boundary conditions.
   void initialize(const State& q0, double t);
 
+  /// Sets every point (ghosts included) to f(x) at all time levels, e.g. an analytic initial field,
+  /// then applies the boundary conditions.
+  void set_state(const std::function<State(const Vec3&)>& f, double t);
+
+  /// Kinetic energy 1/2 sum |u|^2 V over the solved points (each periodic seam point once).
+  double kinetic_energy() const;
+
   /// Pseudo-time iterations on the steady equations until the residual L2 has fallen by `tolerance`
   /// relative to the first iteration, or `max_iterations`. Calls `monitor` every `every` iterations.
   IterationStats solve_steady(int max_iterations, double tolerance, int every = 0,
@@ -100,6 +107,8 @@ class BlockSolver {
   std::array<bool, 3> m_periodic{false, false, false};
   double m_t = 0.0, m_dt = 0.0;
   int m_levels = 0;  ///< previous time levels available (BDF1 with one, BDF2 with two)
+  std::vector<double> m_work_rho_sum, m_work_rho_v;
+  std::array<std::vector<double>, 3> m_work_rho;
   std::size_t m_pressure_reference = static_cast<std::size_t>(-1);  ///< point where p = 0 in a closed domain
 };
 
