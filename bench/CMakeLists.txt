@@ -3,3 +3,7 @@ add_executable(bench_case_loader case_loader.cpp)
 target_link_libraries(bench_case_loader PRIVATE freeflight::config yaml-cpp benchmark::benchmark)
 target_compile_definitions(bench_case_loader PRIVATE FREEFLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_case_loader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+add_executable(bench_flow_throughput flow_throughput.cpp)
+target_link_libraries(bench_flow_throughput PRIVATE freeflight::flow)
+set_target_properties(bench_flow_throughput PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
