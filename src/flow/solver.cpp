@@ -65,6 +65,26 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
   fill(m_vol);
   for (auto& dir : m_S)
     for (auto& a : dir) fill(a);
+  // Face metrics between p and p + e_d, stored at p: the mean area vector and the viscous
+  // coefficients nu S_d.S_e / V (fixed grids: computed once).
+  for (int d = 0; d < 3; ++d) {
+    for (auto& a : m_face_S[d]) a.assign(N, 0.0);
+    for (auto& a : m_face_g[d]) a.assign(N, 0.0);
+    const int* sd = kStep[d];
+    for (int k = -g; k < n.nk + g; ++k)
+      for (int j = -g; j < n.nj + g; ++j)
+        for (int i = -g; i < n.ni + g; ++i) {
+          if (!m_block.contains(i + sd[0], j + sd[1], k + sd[2])) continue;
+          const std::size_t p0 = m_block.index(i, j, k), p1 = m_block.index(i + sd[0], j + sd[1], k + sd[2]);
+          Vec3 Sd, Se[3];
+          for (int e = 0; e < 3; ++e)
+            Se[e] = 0.5 * Vec3(m_S[e][0][p0] + m_S[e][0][p1], m_S[e][1][p0] + m_S[e][1][p1], m_S[e][2][p0] + m_S[e][2][p1]);
+          Sd = Se[d];
+          const double vol = 0.5 * (m_vol[p0] + m_vol[p1]);
+          for (int c = 0; c < 3; ++c) m_face_S[d][c][p0] = Sd[c];
+          for (int e = 0; e < 3; ++e) m_face_g[d][e][p0] = vol > 0 ? m_p.nu * Sd.dot(Se[e]) / vol : 0.0;
+        }
+  }
   m_iblank.assign(N, kField);
   bool closed = true;
   for (const auto& f : faces) closed = closed && f.type != BcType::kFarfield && f.type != BcType::kOutlet;
@@ -233,7 +253,7 @@ void BlockSolver::compute_residual() {
   const grid::Dims n = m_block.dims();
   const std::size_t N = m_block.size();
   for (auto& r : m_res) std::fill(r.begin(), r.end(), 0.0);
-  const double beta = m_p.beta, nu = m_p.nu, kappa = m_p.kappa;
+  const double beta = m_p.beta, kappa = m_p.kappa;
   const bool unlimited = m_p.limiter == "none";
   auto qat = [&](std::size_t p) { return State(m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]); };
   (void)N;
@@ -266,29 +286,22 @@ void BlockSolver::compute_residual() {
             }
           }
           FaceMetric fm;
-          fm.k = 0.5 * Vec3(m_S[d][0][p0] + m_S[d][0][p1], m_S[d][1][p0] + m_S[d][1][p1], m_S[d][2][p0] + m_S[d][2][p1]);
+          fm.k = Vec3(m_face_S[d][0][p0], m_face_S[d][1][p0], m_face_S[d][2][p0]);
           fm.kt = 0.5 * (m_kt[d][p0] + m_kt[d][p1]);
           State F = roe_flux(qL, qR, fm, beta);
           // Viscous momentum flux, Laplacian form with the cross derivatives.
-          const double vol = 0.5 * (m_vol[p0] + m_vol[p1]);
           for (int e = 0; e < 3; ++e) {
-            const Vec3 Se = e == d ? fm.k
-                                   : 0.5 * Vec3(m_S[e][0][p0] + m_S[e][0][p1], m_S[e][1][p0] + m_S[e][1][p1],
-                                                m_S[e][2][p0] + m_S[e][2][p1]);
-            const double g = nu * fm.k.dot(Se) / vol;
+            const double g = m_face_g[d][e][p0];
             if (g == 0.0) continue;
             const int* t = kStep[e];
-            for (int c = 1; c < 4; ++c) {
-              double grad;
-              if (e == d) {
-                grad = m_q[c][p1] - m_q[c][p0];
-              } else {
-                grad = 0.25 * (m_q[c][m_block.index(i + t[0], j + t[1], k + t[2])] +
-                               m_q[c][m_block.index(i1 + t[0], j1 + t[1], k1 + t[2])] -
-                               m_q[c][m_block.index(i - t[0], j - t[1], k - t[2])] -
-                               m_q[c][m_block.index(i1 - t[0], j1 - t[1], k1 - t[2])]);
-              }
-              F[c] -= g * grad;
+            if (e == d) {
+              for (int c = 1; c < 4; ++c) F[c] -= g * (m_q[c][p1] - m_q[c][p0]);
+            } else {
+              const std::size_t a0 = m_block.index(i + t[0], j + t[1], k + t[2]),
+                                a1 = m_block.index(i1 + t[0], j1 + t[1], k1 + t[2]),
+                                b0 = m_block.index(i - t[0], j - t[1], k - t[2]),
+                                b1 = m_block.index(i1 - t[0], j1 - t[1], k1 - t[2]);
+              for (int c = 1; c < 4; ++c) F[c] -= g * 0.25 * (m_q[c][a0] + m_q[c][a1] - m_q[c][b0] - m_q[c][b1]);
             }
           }
           for (int c = 0; c < 4; ++c) {
@@ -346,14 +359,17 @@ void BlockSolver::lusgs() {
     return D;
   };
   auto neighbour_term = [&](int d, std::size_t nb, double sign, const State& dqn) {
-    // (A +- rho I)/2 dq at the neighbour, plus the viscous radius on the momentum components.
-    const FaceMetric fm = metric(d, nb);
-    State r = 0.5 * (flux_jacobian(qat(nb), fm, beta) * dqn + sign * rho[d][nb] * dqn);
-    const double rv = nu * fm.k.squaredNorm() / m_vol[nb];
-    for (int c = 1; c < 4; ++c) r[c] += sign * rv * dqn[c];
-    return r;
+    // (A +- rho I)/2 dq at the neighbour, plus the viscous radius on the momentum components. A dq is
+    // formed directly: (beta k.du, k dp + U du + u (k.du)).
+    const Vec3 k(m_S[d][0][nb], m_S[d][1][nb], m_S[d][2][nb]);
+    const Vec3 u(m_q[1][nb], m_q[2][nb], m_q[3][nb]), du(dqn[1], dqn[2], dqn[3]);
+    const double kdu = k.dot(du), U = k.dot(u) + m_kt[d][nb];
+    const Vec3 Adu = k * dqn[0] + U * du + u * kdu;
+    const double rs = sign * rho[d][nb], rv = sign * nu * k.squaredNorm() / m_vol[nb];
+    return State(0.5 * (beta * kdu + rs * dqn[0]), 0.5 * (Adu.x() + rs * du.x()) + rv * du.x(),
+                 0.5 * (Adu.y() + rs * du.y()) + rv * du.y(), 0.5 * (Adu.z() + rs * du.z()) + rv * du.z());
   };
-  for (auto& a : m_dq) std::fill(a.begin(), a.end(), 0.0);
+  // No zeroing of m_dq: the sweeps read only solved neighbours, which the forward sweep has written.
   auto dq_at = [&](std::size_t p) { return State(m_dq[0][p], m_dq[1][p], m_dq[2][p], m_dq[3][p]); };
   // Forward sweep.
   for (int k = 0; k < n.nk; ++k)

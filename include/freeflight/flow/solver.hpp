@@ -102,6 +102,8 @@ class BlockSolver {
   std::array<std::vector<double>, 4> m_q, m_qn, m_qnm1, m_res, m_dq;
   std::array<std::array<std::vector<double>, 3>, 3> m_S;  ///< area vectors per direction, ghosts filled
   std::array<std::vector<double>, 3> m_kt;                ///< grid terms per direction
+  std::array<std::array<std::vector<double>, 3>, 3> m_face_S;  ///< [d][c]: mean area vector of the face p, p+e_d
+  std::array<std::array<std::vector<double>, 3>, 3> m_face_g;  ///< [d][e]: nu S_d.S_e / V at that face
   std::vector<double> m_vol;
   std::vector<std::int8_t> m_iblank, m_active;
   std::array<bool, 3> m_periodic{false, false, false};
