@@ -5,5 +5,5 @@ target_compile_definitions(bench_case_loader PRIVATE FREEFLIGHT_SOURCE_DIR="${PR
 set_target_properties(bench_case_loader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_executable(bench_flow_throughput flow_throughput.cpp)
-target_link_libraries(bench_flow_throughput PRIVATE freeflight::flow)
+target_link_libraries(bench_flow_throughput PRIVATE freeflight::flow freeflight::parallel)
 set_target_properties(bench_flow_throughput PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,17 +1,20 @@
 // Throughput of the flow solver: point-sub-iterations per second on a 64^3 curvilinear block with all
 // terms on (Roe + MUSCL, viscous with cross derivatives, BDF2, LU-SGS), and a baseline in the same
 // run: a plain 7-point stencil sweep over arrays of the same size (what the memory system allows).
-//   build/bin/bench_flow_throughput [points_per_side=64] [subiterations=10]
-// Ends with one line per rank count:
+//   mpiexec -n N build/bin/bench_flow_throughput [points_per_side=64] [subiterations=10]
+// prints, for its own rank count N (the block split as in a decomposed run),
 //   flow_throughput ranks=N points=P point_subiterations_per_second_per_core=X
-// MPI decomposition is not built yet: this version measures ranks=1 only.
+// bench/flow_throughput.sh runs it at 1 and 2 ranks and prints the parallel efficiency.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <thread>
 
 #include "freeflight/flow/solver.hpp"
+#include "freeflight/parallel/decomposition.hpp"
+#include "freeflight/parallel/environment.hpp"
 
 using namespace freeflight;
 
@@ -35,18 +38,34 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  parallel::Environment mpi(argc, argv);
+  const int ranks = parallel::world_size(), rank = parallel::world_rank();
   const int n = argc > 1 ? std::atoi(argv[1]) : 64;
   const int subits = argc > 2 ? std::atoi(argv[2]) : 10;
   const unsigned cores = std::thread::hardware_concurrency();
-  const grid::Block b = wavy_block(n);
+  const grid::Block global = wavy_block(n);
   std::array<flow::FaceBc, 6> faces;
   for (auto& f : faces) f.type = flow::BcType::kFarfield;
+  grid::Block b = global;
+  flow::Coupling coupling;
+  std::unique_ptr<parallel::Halo> halo;
+  if (ranks > 1) {
+    const auto dec = parallel::decompose({n, n, n}, {true, true, true}, 4);
+    b = grid::cut(global, dec.begin, dec.end);
+    for (int f = 0; f < 6; ++f)
+      if (dec.neighbour[f] >= 0) faces[f].type = flow::BcType::kHalo;
+    halo = std::make_unique<parallel::Halo>(dec, std::array<int, 3>{b.dims().ni, b.dims().nj, b.dims().nk}, 2);
+    coupling.exchange = [h = halo.get()](const std::vector<std::vector<double>*>& a) { h->exchange(a); };
+    coupling.sum = parallel::sum_all;
+    coupling.max = parallel::max_all;
+    coupling.decomposed = true;
+  }
   flow::FlowParams p;
   p.nu = 0.01;
   p.max_subiterations = subits;
   p.residual_drop = 1e-30;  // never stop early: exactly `subits` sub-iterations
   p.divergence_tolerance = 0.0;
-  flow::BlockSolver s(b, faces, p);
+  flow::BlockSolver s(b, faces, p, coupling);
   s.set_state(
       [](const flow::Vec3& x) {
         return flow::State(0.1 * std::sin(3 * x.x()), 1.0 + 0.2 * std::cos(2 * x.y()), 0.3 * std::sin(2 * x.z()),
@@ -58,8 +77,10 @@ int main(int argc, char** argv) {
   const int steps = 2;
   for (int k = 0; k < steps; ++k) s.step(0.01, 0.02 + 0.01 * k);  // BDF2 steps
   const double solver_s = seconds_since(t0);
-  const double points = static_cast<double>(b.dims().points());
-  const double rate = points * subits * steps / solver_s;
+  double slowest = solver_s;
+  parallel::max_all(&slowest, 1);
+  const double points = static_cast<double>(global.dims().points());
+  const double rate = points * subits * steps / slowest / ranks;  // per core
 
   // Baseline: a 7-point stencil over four arrays of the block's extended size, same number of sweeps.
   const std::size_t N = b.size();
@@ -78,13 +99,14 @@ int main(int argc, char** argv) {
     }
   }
   const double base_s = seconds_since(t0);
-  const double base_rate = points * subits * steps / base_s;
+  const double base_rate = static_cast<double>(b.dims().points()) * subits * steps / base_s;
+  if (rank != 0) return 0;
   std::printf("machine: %u cores (hardware threads); block %dx%dx%d = %.0f points; %d BDF2 steps x %d sub-iterations\n",
               cores, n, n, n, points, steps, subits);
-  std::printf("solver: %.3f s, %.3e point-sub-iterations/s\n", solver_s, rate);
+  std::printf("solver on %d rank%s: %.3f s (slowest rank), %.3e point-sub-iterations/s per core\n", ranks,
+              ranks == 1 ? "" : "s", slowest, rate);
   std::printf("baseline 7-point stencil on 4 arrays: %.3f s, %.3e point-sweeps/s (solver is %.1fx slower)%s\n", base_s,
               base_rate, base_rate / rate, sink == 0.123 ? "!" : "");
-  std::printf("ranks=2: not measured (MPI decomposition of the flow solver is not built yet)\n");
-  std::printf("flow_throughput ranks=1 points=%.0f point_subiterations_per_second_per_core=%.6g\n", points, rate);
+  std::printf("flow_throughput ranks=%d points=%.0f point_subiterations_per_second_per_core=%.6g\n", ranks, points, rate);
   return 0;
 }

@@ -76,6 +76,12 @@ add_test(NAME mpi_bad_case_2_ranks
           ${FREEFLIGHT_MPIEXEC} $<TARGET_FILE:freeflight> ${PROJECT_SOURCE_DIR}/cases/drosophila/tethered.yaml
           --dry-run --set fluid.kinematic_viscosity=-1 --output ${PROJECT_BINARY_DIR}/test-tmp/mpi_bad)
 set_tests_properties(mpi_dry_run_2_ranks mpi_bad_case_2_ranks PROPERTIES LABELS mpi TIMEOUT 120)
+freeflight_unit_test(mpi_tests
+  SOURCES mpi/test_decomposition.cpp
+  LIBS freeflight::core
+  LABELS mpi)
+target_compile_definitions(mpi_tests PRIVATE FREEFLIGHT_MPIEXEC="${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root")
+add_dependencies(mpi_tests freeflight)
 if(CMAKE_BUILD_TYPE STREQUAL "asan")
   set_tests_properties(mpi_dry_run_2_ranks mpi_bad_case_2_ranks PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()

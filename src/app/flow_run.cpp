@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <memory>
 
 #include "freeflight/core/error.hpp"
 #include "freeflight/core/files.hpp"
@@ -11,6 +12,7 @@
 #include "freeflight/flow/solver.hpp"
 #include "freeflight/grid/locate.hpp"
 #include "freeflight/io/timeseries.hpp"
+#include "freeflight/parallel/decomposition.hpp"
 #include "freeflight/parallel/environment.hpp"
 
 namespace freeflight::app {
@@ -33,27 +35,47 @@ flow::FaceBc face_bc(const config::BoundaryConfig& b, const std::string& where) 
   return f;
 }
 
-/// Samples the solution along every output line into OUTPUT/lines/NAME.csv.
-void write_lines(const config::CaseConfig& c, const flow::BlockSolver& s, const std::string& out_dir) {
+/// Samples the solution along every output line into OUTPUT/lines/NAME.csv. In a decomposed run each
+/// point is taken from the lowest rank whose part (with one ghost cell towards its upper neighbours)
+/// holds it; rank 0 writes.
+void write_lines(const config::CaseConfig& c, const flow::BlockSolver& s, const std::array<int, 3>& extra,
+                 const std::string& out_dir) {
   if (c.output.lines.empty()) return;
+  const bool root = parallel::world_rank() == 0;
   const std::string dir = (std::filesystem::path(out_dir) / "lines").string();
-  core::ensure_directory(dir);
+  if (root) core::ensure_directory(dir);
   for (const auto& line : c.output.lines) {
     const flow::Vec3 a(line.start[0], line.start[1], line.start[2]), b(line.end[0], line.end[1], line.end[2]);
-    io::CsvWriter csv((std::filesystem::path(dir) / (line.name + ".csv")).string(), {"s", "x", "y", "z", "p", "u", "v", "w"},
-                      "freeflight line probe, non-dimensional (reference length, velocity, density): s = distance "
-                      "along the line, x y z position, p pressure, u v w velocity");
-    for (std::int64_t m = 0; m < line.points; ++m) {
-      const flow::Vec3 x = a + (b - a) * (static_cast<double>(m) / static_cast<double>(line.points - 1));
-      const auto cp = grid::locate(s.block(), x);
-      if (!cp) {
+    const auto npts = static_cast<std::size_t>(line.points);
+    std::vector<double> owner(npts), values(4 * npts, 0.0);
+    std::vector<std::optional<grid::CellPoint>> found(npts);
+    for (std::size_t m = 0; m < npts; ++m) {
+      const flow::Vec3 x = a + (b - a) * (static_cast<double>(m) / static_cast<double>(npts - 1));
+      found[m] = grid::locate(s.block(), x, extra);
+      owner[m] = found[m] ? -static_cast<double>(parallel::world_rank()) : -1e9;
+    }
+    parallel::max_all(owner.data(), static_cast<int>(npts));
+    for (std::size_t m = 0; m < npts; ++m) {
+      if (owner[m] <= -1e9) {
+        const flow::Vec3 x = a + (b - a) * (static_cast<double>(m) / static_cast<double>(npts - 1));
         throw core::InputError(fmt::format("output line '{}': point ({}, {}, {}) lies outside the grid", line.name,
                                            x.x(), x.y(), x.z()));
       }
-      const auto w = cp->weights();
+      if (-owner[m] != parallel::world_rank() || !found[m]) continue;
+      const auto w = found[m]->weights();
+      const auto& cp = *found[m];
       flow::State q = flow::State::Zero();
-      for (int k = 0; k < 8; ++k) q += w[k] * s.q(cp->cell[0] + (k & 1), cp->cell[1] + ((k >> 1) & 1), cp->cell[2] + ((k >> 2) & 1));
-      csv.row({(x - a).norm(), x.x(), x.y(), x.z(), q[0], q[1], q[2], q[3]});
+      for (int k = 0; k < 8; ++k) q += w[k] * s.q(cp.cell[0] + (k & 1), cp.cell[1] + ((k >> 1) & 1), cp.cell[2] + ((k >> 2) & 1));
+      for (int v = 0; v < 4; ++v) values[4 * m + v] = q[v];
+    }
+    parallel::sum_all(values.data(), static_cast<int>(values.size()));
+    if (!root) continue;
+    io::CsvWriter csv((std::filesystem::path(dir) / (line.name + ".csv")).string(), {"s", "x", "y", "z", "p", "u", "v", "w"},
+                      "freeflight line probe, non-dimensional (reference length, velocity, density): s = distance "
+                      "along the line, x y z position, p pressure, u v w velocity");
+    for (std::size_t m = 0; m < npts; ++m) {
+      const flow::Vec3 x = a + (b - a) * (static_cast<double>(m) / static_cast<double>(npts - 1));
+      csv.row({(x - a).norm(), x.x(), x.y(), x.z(), values[4 * m], values[4 * m + 1], values[4 * m + 2], values[4 * m + 3]});
     }
     csv.flush();
     core::logger().info("line '{}' written to {}", line.name, csv.path());
@@ -69,9 +91,6 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     throw core::InputError(fmt::format("this flow case has {} blocks: several blocks need the overset coupling, which "
                                        "is not implemented yet (one block works)",
                                        blocks.size()));
-  }
-  if (parallel::world_size() > 1) {
-    throw core::InputError("the flow solver runs on one rank in this version: MPI decomposition is not implemented yet");
   }
   const config::BlockConfig& bc = c.grid->blocks[0];
   const config::BoundaryConfig* faces[6] = {&bc.boundaries.imin, &bc.boundaries.imax, &bc.boundaries.jmin,
@@ -89,7 +108,43 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   p.max_subiterations = static_cast<int>(fc.max_subiterations);
   p.residual_drop = fc.residual_drop;
   p.divergence_tolerance = fc.divergence_tolerance;
-  flow::BlockSolver solver(blocks[0], fbc, p);
+  // Decomposition over the ranks: the block is cut into parts along its non-periodic directions; the
+  // parts exchange two ghost layers and their norms; LU-SGS sweeps each part with lagged halo values.
+  const grid::Block& global = blocks[0];
+  grid::Block local = global;
+  std::array<flow::FaceBc, 6> local_bc = fbc;
+  flow::Coupling coupling;
+  std::array<int, 3> extra{0, 0, 0};
+  std::unique_ptr<parallel::Halo> halo;
+  if (parallel::world_size() > 1) {
+    const grid::Dims n = global.dims();
+    const std::array<bool, 3> splittable{fbc[0].type != flow::BcType::kPeriodic, fbc[2].type != flow::BcType::kPeriodic,
+                                         fbc[4].type != flow::BcType::kPeriodic};
+    const parallel::Decomposition dec = parallel::decompose({n.ni, n.nj, n.nk}, splittable, 4);
+    local = grid::cut(global, dec.begin, dec.end);
+    for (int f = 0; f < 6; ++f) {
+      if (dec.neighbour[f] >= 0) local_bc[f].type = flow::BcType::kHalo;
+      if (f % 2 == 1 && dec.neighbour[f] >= 0) extra[f / 2] = 1;
+    }
+    halo = std::make_unique<parallel::Halo>(
+        dec, std::array<int, 3>{local.dims().ni, local.dims().nj, local.dims().nk}, local.ghosts());
+    coupling.exchange = [h = halo.get()](const std::vector<std::vector<double>*>& a) { h->exchange(a); };
+    coupling.sum = parallel::sum_all;
+    coupling.max = parallel::max_all;
+    coupling.decomposed = true;
+    if (const auto ref = flow::BlockSolver::pressure_reference(n, fbc)) {
+      bool mine = true;
+      std::array<int, 3> l{};
+      for (int a = 0; a < 3; ++a) {
+        mine = mine && (*ref)[a] >= dec.begin[a] && (*ref)[a] < dec.end[a];
+        l[a] = (*ref)[a] - dec.begin[a];
+      }
+      if (mine) coupling.pressure_reference = l;
+    }
+    log.info("decomposition: {} x {} x {} ranks; this rank's part {} x {} x {} points", dec.dims[0], dec.dims[1],
+             dec.dims[2], local.dims().ni, local.dims().nj, local.dims().nk);
+  }
+  flow::BlockSolver solver(local, local_bc, p, coupling);
   solver.initialize(flow::State(fc.initial_pressure, fc.initial_velocity[0], fc.initial_velocity[1],
                                 fc.initial_velocity[2]),
                     c.time.start);
@@ -136,9 +191,9 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       if (auto pr = progress.update(n, core::wall_seconds() - wall0)) log.info("{}", *pr);
     }
   }
-  if (parallel::world_rank() == 0) {
+  {
     core::PhaseTimers::Scope scope(timers, "output");
-    write_lines(c, solver, out_dir);
+    write_lines(c, solver, extra, out_dir);
   }
   const double wall = core::wall_seconds() - wall0;
   log.info("done in {:.2f} s wall", wall);

@@ -24,8 +24,31 @@ double limited(const std::string& limiter, double a, double b) {
 
 }  // namespace
 
-BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& faces, const FlowParams& params)
-    : m_block(block), m_faces(faces), m_p(params) {
+std::optional<std::array<int, 3>> BlockSolver::pressure_reference(const grid::Dims& n,
+                                                                  const std::array<FaceBc, 6>& faces) {
+  for (const auto& f : faces)
+    if (f.type == BcType::kFarfield || f.type == BcType::kOutlet) return std::nullopt;
+  const int ext[3] = {n.ni, n.nj, n.nk};
+  for (int f = 0; f < 6; ++f) {
+    if (faces[f].type == BcType::kPeriodic) continue;
+    const int d = f / 2;
+    std::array<int, 3> idx{n.ni / 2, n.nj / 2, n.nk / 2};
+    idx[d] = f % 2 == 0 ? 0 : ext[d] - 1;
+    for (int e = 0; e < 3; ++e)
+      if (faces[2 * e].type == BcType::kPeriodic) idx[e] = 0;
+    return idx;
+  }
+  return std::nullopt;
+}
+
+void BlockSolver::exchange_q() {
+  if (!m_coupling.exchange) return;
+  m_coupling.exchange({&m_q[0], &m_q[1], &m_q[2], &m_q[3]});
+}
+
+BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& faces, const FlowParams& params,
+                         Coupling coupling)
+    : m_block(block), m_faces(faces), m_p(params), m_coupling(std::move(coupling)) {
   if (m_block.ghosts() < 2) throw core::InputError("the flow solver needs at least 2 ghost layers");
   const std::size_t N = m_block.size();
   for (auto* set : {&m_q, &m_qn, &m_qnm1, &m_res, &m_dq})
@@ -53,6 +76,7 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
             int idx[3] = {i, j, k};
             const int c = idx[d];
             if (c >= 0 && c < ext[d]) continue;
+            if (faces[2 * d + (c < 0 ? 0 : 1)].type == BcType::kHalo) continue;  // the neighbour's real metrics
             int src[3] = {i, j, k};
             if (m_periodic[d]) {
               src[d] = c < 0 ? c + ext[d] - 1 : c - ext[d] + 1;
@@ -86,21 +110,8 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
         }
   }
   m_iblank.assign(N, kField);
-  bool closed = true;
-  for (const auto& f : faces) closed = closed && f.type != BcType::kFarfield && f.type != BcType::kOutlet;
-  if (closed) {
-    // The middle of the first non-periodic face.
-    for (int f = 0; f < 6; ++f) {
-      if (faces[f].type == BcType::kPeriodic) continue;
-      const int d = f / 2;
-      int idx[3] = {n.ni / 2, n.nj / 2, n.nk / 2};
-      idx[d] = f % 2 == 0 ? 0 : ext[d] - 1;
-      for (int e = 0; e < 3; ++e)
-        if (m_periodic[e]) idx[e] = 0;
-      m_pressure_reference = m_block.index(idx[0], idx[1], idx[2]);
-      break;
-    }
-  }
+  const auto reference = m_coupling.decomposed ? m_coupling.pressure_reference : pressure_reference(n, faces);
+  if (reference) m_pressure_reference = m_block.index((*reference)[0], (*reference)[1], (*reference)[2]);
   // Solved points: not on a boundary face (their values come from the condition), except across a
   // periodic seam, where plane 0 is solved and plane n-1 is its copy.
   m_active.assign(N, 0);
@@ -113,7 +124,8 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
           if (m_periodic[d]) {
             on = on && idx[d] < ext[d] - 1;
           } else {
-            on = on && idx[d] > 0 && idx[d] < ext[d] - 1;
+            const bool lo_halo = faces[2 * d].type == BcType::kHalo, hi_halo = faces[2 * d + 1].type == BcType::kHalo;
+            on = on && (idx[d] > 0 || lo_halo) && (idx[d] < ext[d] - 1 || hi_halo);
           }
         }
         m_active[m_block.index(i, j, k)] = on ? 1 : 0;
@@ -133,6 +145,7 @@ void BlockSolver::initialize(const State& q0, double t) {
   }
   m_t = t;
   m_levels = 1;
+  exchange_q();
   apply_bcs(t);
 }
 
@@ -143,6 +156,7 @@ void BlockSolver::set_state(const std::function<State(const Vec3&)>& f, double t
   }
   m_t = t;
   m_levels = 1;
+  exchange_q();
   apply_bcs(t);
 }
 
@@ -172,6 +186,7 @@ void BlockSolver::apply_bcs(double t) {
     if (m_faces[f].type == BcType::kPeriodic) order.push_back(f);
   for (int f = 0; f < 6; ++f) {
     const auto& b = m_faces[f];
+    if (b.type == BcType::kHalo) continue;  // filled by the exchange
     if (b.type != BcType::kPeriodic && !(b.type == BcType::kWall && b.velocity.squaredNorm() == 0)) order.push_back(f);
   }
   for (int f = 0; f < 6; ++f) {
@@ -231,6 +246,7 @@ void BlockSolver::apply_bcs(double t) {
             break;
           }
           case BcType::kPeriodic:
+          case BcType::kHalo:
             break;
         }
         // Ghost layers: reflect the interior about the boundary value (Dirichlet) or copy (zero gradient).
@@ -428,8 +444,12 @@ IterationStats BlockSolver::iterate(bool unsteady) {
         const double div = std::abs(m_res[0][p]) / (m_p.beta * m_vol[p]);
         if (div > st.max_divergence) st.max_divergence = div, st.worst = {i, j, k};
       }
-  for (int c = 0; c < 4; ++c) st.residual[c] = std::sqrt(sum[c] / std::max<long long>(count, 1));
+  double sums[5] = {sum[0], sum[1], sum[2], sum[3], static_cast<double>(count)};
+  if (m_coupling.sum) m_coupling.sum(sums, 5);
+  if (m_coupling.max) m_coupling.max(&st.max_divergence, 1);
+  for (int c = 0; c < 4; ++c) st.residual[c] = std::sqrt(sums[c] / std::max(sums[4], 1.0));
   lusgs();
+  exchange_q();
   apply_bcs(m_t);
   return st;
 }

@@ -46,6 +46,31 @@ void Block::fill_ghosts() {
   }
 }
 
+Block cut(const Block& global, const std::array<int, 3>& begin, const std::array<int, 3>& end) {
+  const int g = global.ghosts();
+  Block local(global.name(), {end[0] - begin[0], end[1] - begin[1], end[2] - begin[2]}, g);
+  local.periodic() = global.periodic();
+  const Metrics& gm = global.metrics();
+  Metrics lm;
+  for (auto* v : {&lm.s_xi, &lm.s_eta, &lm.s_zeta})
+    for (auto& a : *v) a.assign(local.size(), 0.0);
+  lm.volume.assign(local.size(), 0.0);
+  for (int k = -g; k < local.dims().nk + g; ++k)
+    for (int j = -g; j < local.dims().nj + g; ++j)
+      for (int i = -g; i < local.dims().ni + g; ++i) {
+        const std::size_t src = global.index(begin[0] + i, begin[1] + j, begin[2] + k), dst = local.index(i, j, k);
+        local.set_point(i, j, k, global.point(begin[0] + i, begin[1] + j, begin[2] + k));
+        for (int c = 0; c < 3; ++c) {
+          lm.s_xi[c][dst] = gm.s_xi[c][src];
+          lm.s_eta[c][dst] = gm.s_eta[c][src];
+          lm.s_zeta[c][dst] = gm.s_zeta[c][src];
+        }
+        lm.volume[dst] = gm.volume[src];
+      }
+  local.set_metrics(std::move(lm));
+  return local;
+}
+
 double central_difference(const Block& b, const std::vector<double>& f, int dir, int i, int j, int k) {
   const int* s = kStep[dir];
   return 0.5 * (f[b.index(i + s[0], j + s[1], k + s[2])] - f[b.index(i - s[0], j - s[1], k - s[2])]);

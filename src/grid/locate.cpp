@@ -11,12 +11,12 @@ std::array<double, 8> CellPoint::weights() const {
           (1 - u) * (1 - v) * w,       u * (1 - v) * w,       (1 - u) * v * w,       u * v * w};
 }
 
-std::optional<CellPoint> locate(const Block& b, const Vec3& x) {
+std::optional<CellPoint> locate(const Block& b, const Vec3& x, const std::array<int, 3>& extra) {
   const Dims n = b.dims();
   constexpr double kTol = 1e-9;
-  for (int k = 0; k + 1 < n.nk; ++k)
-    for (int j = 0; j + 1 < n.nj; ++j)
-      for (int i = 0; i + 1 < n.ni; ++i) {
+  for (int k = 0; k + 1 < n.nk + extra[2]; ++k)
+    for (int j = 0; j + 1 < n.nj + extra[1]; ++j)
+      for (int i = 0; i + 1 < n.ni + extra[0]; ++i) {
         Vec3 c[8];
         Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
         for (int m = 0; m < 8; ++m) {

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,7 @@
 namespace freeflight::flow {
 
 /// Boundary types of a block face.
-enum class BcType { kWall, kFarfield, kInlet, kOutlet, kSlip, kPeriodic };
+enum class BcType { kWall, kFarfield, kInlet, kOutlet, kSlip, kPeriodic, kHalo };
 
 /// One face's condition (non-dimensional values).
 struct FaceBc {
@@ -46,6 +47,19 @@ struct FlowParams {
 /// Point classes of the overset method (design.md): solved, blanked out, or set from a donor.
 enum Iblank : std::int8_t { kHole = 0, kField = 1, kFringe = -1 };
 
+/// How a block that is one rank's part of a decomposed block talks to the others (set by the caller,
+/// which owns the MPI side; the flow module stays free of MPI). Default: a whole block on one rank.
+struct Coupling {
+  /// Fills the ghost layers of these arrays at kHalo faces from the neighbouring parts.
+  std::function<void(const std::vector<std::vector<double>*>&)> exchange;
+  /// In-place sums and maxima over all parts.
+  std::function<void(double*, int)> sum, max;
+  /// The decomposed case: the pressure-reference point of a closed domain is given (local index, if
+  /// this part owns it) instead of found from the local faces.
+  bool decomposed = false;
+  std::optional<std::array<int, 3>> pressure_reference;
+};
+
 /// What one pseudo-time iteration or one physical step ended with.
 struct IterationStats {
   int iterations = 0;
@@ -60,7 +74,13 @@ struct IterationStats {
 class BlockSolver {
  public:
   /// Throws core::InputError for a face type this version cannot treat.
-  BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& faces, const FlowParams& params);
+  BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& faces, const FlowParams& params,
+              Coupling coupling = {});
+
+  /// The pressure-reference point of a closed domain (no farfield or outlet face) of `dims` points:
+  /// the middle of the first non-periodic face; nothing for an open domain.
+  static std::optional<std::array<int, 3>> pressure_reference(const grid::Dims& dims,
+                                                              const std::array<FaceBc, 6>& faces);
 
   /// Sets every point to q0 (and the previous time levels), then applies the boundary conditions.
   void initialize(const State& q0, double t);
@@ -109,6 +129,8 @@ class BlockSolver {
   std::array<bool, 3> m_periodic{false, false, false};
   double m_t = 0.0, m_dt = 0.0;
   int m_levels = 0;  ///< previous time levels available (BDF1 with one, BDF2 with two)
+  Coupling m_coupling;
+  void exchange_q();
   std::vector<double> m_work_rho_sum, m_work_rho_v;
   std::array<std::vector<double>, 3> m_work_rho;
   std::size_t m_pressure_reference = static_cast<std::size_t>(-1);  ///< point where p = 0 in a closed domain

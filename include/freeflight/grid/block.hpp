@@ -82,6 +82,8 @@ class Block {
   /// Computes the metrics from the coordinates (ghosts included where the stencil fits).
   void compute_metrics();
   const Metrics& metrics() const { return m_metrics; }
+  /// Replaces the metrics (a block cut out of a larger one takes that block's values).
+  void set_metrics(Metrics m) { m_metrics = std::move(m); }
   /// The metric vector S_dir ((xi, eta, zeta) for dir 0, 1, 2) at a point.
   Vec3 area_vector(int dir, int i, int j, int k) const;
   /// 1/J at a point.
@@ -99,6 +101,10 @@ class Block {
   std::array<bool, 3> m_periodic{false, false, false};
   Metrics m_metrics;
 };
+
+/// The part of `global` with real points begin..end-1 (and its ghost layers), coordinates and metrics
+/// copied from it: one rank's share of a decomposed block. `global` must have its metrics computed.
+Block cut(const Block& global, const std::array<int, 3>& begin, const std::array<int, 3>& end);
 
 /// Central difference of `f` along direction `dir` at (i, j, k): (f[+1] - f[-1]) / 2, the operator
 /// of the metrics and of the identity check.

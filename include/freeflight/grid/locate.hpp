@@ -19,6 +19,8 @@ struct CellPoint {
 
 /// The cell of the real points of `b` that contains `x` (tolerance 1e-9 in local coordinates),
 /// searching every cell whose bounding box holds x and inverting the trilinear map by Newton's method.
-std::optional<CellPoint> locate(const Block& b, const Vec3& x);
+/// `extra` widens the search by that many cells past the last real point along i, j, k (into the
+/// ghost layers, for a block that is part of a decomposed one).
+std::optional<CellPoint> locate(const Block& b, const Vec3& x, const std::array<int, 3>& extra = {0, 0, 0});
 
 }  // namespace freeflight::grid

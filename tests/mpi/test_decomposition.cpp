@@ -1,0 +1,70 @@
+// The flow solver decomposed over 1, 2 and 3 ranks (MPI Cartesian split, two-layer halo exchange,
+// LU-SGS with lagged interface values): the converged cavity is the same to <= 1e-6.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+int run(const std::string& cmd, std::string& out) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return -1;
+  std::array<char, 4096> b{};
+  while (std::fgets(b.data(), b.size(), p)) out += b.data();
+  const int s = pclose(p);
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+std::vector<std::vector<double>> read_csv(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  std::getline(in, line);  // units
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream s(line);
+    for (std::string f; std::getline(s, f, ',');) r.push_back(std::stod(f));
+    rows.push_back(r);
+  }
+  return rows;
+}
+}  // namespace
+
+TEST(Decomposition, CavityAgreesAtOneTwoAndThreeRanks) {
+  const fs::path base = fs::path(FREEFLIGHT_TEST_TMP) / "mpi_cavity";
+  const std::string common = std::string(FREEFLIGHT_BINARY) + " " + FREEFLIGHT_SOURCE_DIR +
+                             "/cases/validation/cavity.yaml -q --set 'grid.blocks[0].dims=[21,21,3]'"
+                             " --set 'grid.blocks[0].cartesian.extent_max=[1,1,0.1]' --set flow.steady_tolerance=1e-11"
+                             " --set flow.steady_max_iterations=40000";
+  std::vector<std::vector<std::vector<double>>> u, v;
+  for (int ranks : {1, 2, 3}) {
+    const fs::path out = base / std::to_string(ranks);
+    fs::remove_all(out);
+    std::string log;
+    const std::string cmd = std::string(FREEFLIGHT_MPIEXEC) + " -n " + std::to_string(ranks) + " " + common +
+                            " --output " + out.string();
+    ASSERT_EQ(run(cmd, log), 0) << cmd << "\n" << log;
+    u.push_back(read_csv(out / "lines" / "u_vertical.csv"));
+    v.push_back(read_csv(out / "lines" / "v_horizontal.csv"));
+  }
+  for (int r = 1; r < 3; ++r) {
+    double du = 0.0, dv = 0.0;
+    ASSERT_EQ(u[r].size(), u[0].size());
+    for (std::size_t m = 0; m < u[0].size(); ++m) {
+      du = std::max(du, std::abs(u[r][m][5] - u[0][m][5]));
+      dv = std::max(dv, std::abs(v[r][m][6] - v[0][m][6]));
+    }
+    std::printf("cavity 21x21, %d ranks vs 1: max |du| = %.2e, max |dv| = %.2e\n", r + 1, du, dv);
+    EXPECT_LT(du, 1e-6);
+    EXPECT_LT(dv, 1e-6);
+  }
+}
