@@ -35,52 +35,115 @@ flow::FaceBc face_bc(const config::BoundaryConfig& b, const std::string& where) 
   return f;
 }
 
-/// Samples the solution along every output line into OUTPUT/lines/NAME.csv. In a decomposed run each
-/// point is taken from the lowest rank whose part (with one ghost cell towards its upper neighbours)
-/// holds it; rank 0 writes.
-void write_lines(const config::CaseConfig& c, const flow::BlockSolver& s, const std::array<int, 3>& extra,
-                 const std::string& out_dir) {
-  if (c.output.lines.empty()) return;
-  const bool root = parallel::world_rank() == 0;
-  const std::string dir = (std::filesystem::path(out_dir) / "lines").string();
-  if (root) core::ensure_directory(dir);
-  for (const auto& line : c.output.lines) {
-    const flow::Vec3 a(line.start[0], line.start[1], line.start[2]), b(line.end[0], line.end[1], line.end[2]);
-    const auto npts = static_cast<std::size_t>(line.points);
-    std::vector<double> owner(npts), values(4 * npts, 0.0);
-    std::vector<std::optional<grid::CellPoint>> found(npts);
-    for (std::size_t m = 0; m < npts; ++m) {
-      const flow::Vec3 x = a + (b - a) * (static_cast<double>(m) / static_cast<double>(npts - 1));
-      found[m] = grid::locate(s.block(), x, extra);
-      owner[m] = found[m] ? -static_cast<double>(parallel::world_rank()) : -1e9;
+/// Interpolation of the solution at fixed points. In a decomposed run each point is taken from the
+/// lowest rank whose part (with one ghost cell towards its upper neighbours) holds it.
+class Sampler {
+ public:
+  Sampler(const flow::BlockSolver& s, std::vector<flow::Vec3> points, const std::array<int, 3>& extra,
+          const std::string& what)
+      : m_points(std::move(points)), m_cells(m_points.size()), m_owner(m_points.size()) {
+    for (std::size_t m = 0; m < m_points.size(); ++m) {
+      m_cells[m] = grid::locate(s.block(), m_points[m], extra);
+      m_owner[m] = m_cells[m] ? -static_cast<double>(parallel::world_rank()) : -1e9;
     }
-    parallel::max_all(owner.data(), static_cast<int>(npts));
-    for (std::size_t m = 0; m < npts; ++m) {
-      if (owner[m] <= -1e9) {
-        const flow::Vec3 x = a + (b - a) * (static_cast<double>(m) / static_cast<double>(npts - 1));
-        throw core::InputError(fmt::format("output line '{}': point ({}, {}, {}) lies outside the grid", line.name,
-                                           x.x(), x.y(), x.z()));
+    parallel::max_all(m_owner.data(), static_cast<int>(m_owner.size()));
+    for (std::size_t m = 0; m < m_points.size(); ++m) {
+      if (m_owner[m] <= -1e9) {
+        throw core::InputError(fmt::format("{}: point ({}, {}, {}) lies outside the grid", what, m_points[m].x(),
+                                           m_points[m].y(), m_points[m].z()));
       }
-      if (-owner[m] != parallel::world_rank() || !found[m]) continue;
-      const auto w = found[m]->weights();
-      const auto& cp = *found[m];
+    }
+  }
+  /// (p, u, v, w) at every point, on every rank.
+  std::vector<flow::State> sample(const flow::BlockSolver& s) const {
+    std::vector<double> values(4 * m_points.size(), 0.0);
+    for (std::size_t m = 0; m < m_points.size(); ++m) {
+      if (-m_owner[m] != parallel::world_rank() || !m_cells[m]) continue;
+      const auto& cp = *m_cells[m];
+      const auto w = cp.weights();
       flow::State q = flow::State::Zero();
       for (int k = 0; k < 8; ++k) q += w[k] * s.q(cp.cell[0] + (k & 1), cp.cell[1] + ((k >> 1) & 1), cp.cell[2] + ((k >> 2) & 1));
       for (int v = 0; v < 4; ++v) values[4 * m + v] = q[v];
     }
     parallel::sum_all(values.data(), static_cast<int>(values.size()));
-    if (!root) continue;
-    io::CsvWriter csv((std::filesystem::path(dir) / (line.name + ".csv")).string(), {"s", "x", "y", "z", "p", "u", "v", "w"},
-                      "freeflight line probe, non-dimensional (reference length, velocity, density): s = distance "
-                      "along the line, x y z position, p pressure, u v w velocity");
-    for (std::size_t m = 0; m < npts; ++m) {
-      const flow::Vec3 x = a + (b - a) * (static_cast<double>(m) / static_cast<double>(npts - 1));
-      csv.row({(x - a).norm(), x.x(), x.y(), x.z(), values[4 * m], values[4 * m + 1], values[4 * m + 2], values[4 * m + 3]});
-    }
-    csv.flush();
-    core::logger().info("line '{}' written to {}", line.name, csv.path());
+    std::vector<flow::State> out(m_points.size());
+    for (std::size_t m = 0; m < m_points.size(); ++m) out[m] = flow::State(values[4 * m], values[4 * m + 1], values[4 * m + 2], values[4 * m + 3]);
+    return out;
   }
-}
+  const std::vector<flow::Vec3>& points() const { return m_points; }
+
+ private:
+  std::vector<flow::Vec3> m_points;
+  std::vector<std::optional<grid::CellPoint>> m_cells;
+  std::vector<double> m_owner;
+};
+
+constexpr const char* kSampleUnits =
+    "non-dimensional (reference length, velocity, density): s = distance along the line (0 for a point probe), "
+    "x y z position, p pressure, u v w velocity";
+
+/// The case's line and point probes, sampled at the end of a run and every output.sample_every_steps.
+class Probes {
+ public:
+  Probes(const config::CaseConfig& c, const flow::BlockSolver& s, const std::array<int, 3>& extra,
+         const std::string& out_dir)
+      : m_c(c), m_dir(out_dir) {
+    for (const auto& line : c.output.lines) {
+      const flow::Vec3 a(line.start[0], line.start[1], line.start[2]), b(line.end[0], line.end[1], line.end[2]);
+      std::vector<flow::Vec3> pts;
+      for (std::int64_t m = 0; m < line.points; ++m) pts.push_back(a + (b - a) * (double(m) / double(line.points - 1)));
+      m_lines.emplace_back(s, pts, extra, fmt::format("output line '{}'", line.name));
+    }
+    std::vector<flow::Vec3> pts;
+    for (const auto& p : c.output.probes) pts.emplace_back(p.point[0], p.point[1], p.point[2]);
+    if (!pts.empty()) {
+      m_probes = std::make_unique<Sampler>(s, pts, extra, "output.probes");
+      if (parallel::world_rank() == 0) {
+        m_probe_csv = std::make_unique<io::CsvWriter>(
+            (std::filesystem::path(out_dir) / "probes.csv").string(),
+            std::vector<std::string>{"step", "t", "probe", "s", "x", "y", "z", "p", "u", "v", "w"},
+            std::string("freeflight point probes (probe = index in output.probes), ") + kSampleUnits);
+      }
+    }
+  }
+  /// Samples the probes (every call) and writes the lines as NAME.csv, or NAME_stepN.csv when `tag`.
+  void write(const flow::BlockSolver& s, std::int64_t step, double t, bool tag) {
+    const bool root = parallel::world_rank() == 0;
+    if (m_probes) {
+      const auto q = m_probes->sample(s);
+      if (root) {
+        for (std::size_t m = 0; m < q.size(); ++m) {
+          const auto& x = m_probes->points()[m];
+          m_probe_csv->row({double(step), t, double(m), 0.0, x.x(), x.y(), x.z(), q[m][0], q[m][1], q[m][2], q[m][3]});
+        }
+        m_probe_csv->flush();
+      }
+    }
+    if (m_lines.empty()) return;
+    const std::string dir = (std::filesystem::path(m_dir) / "lines").string();
+    if (root) core::ensure_directory(dir);
+    for (std::size_t l = 0; l < m_lines.size(); ++l) {
+      const auto q = m_lines[l].sample(s);
+      if (!root) continue;
+      const std::string name = tag ? fmt::format("{}_step{:06}", m_c.output.lines[l].name, step) : m_c.output.lines[l].name;
+      io::CsvWriter csv((std::filesystem::path(dir) / (name + ".csv")).string(), {"s", "x", "y", "z", "p", "u", "v", "w"},
+                        std::string("freeflight line probe, ") + kSampleUnits);
+      const auto& pts = m_lines[l].points();
+      for (std::size_t m = 0; m < pts.size(); ++m) {
+        csv.row({(pts[m] - pts.front()).norm(), pts[m].x(), pts[m].y(), pts[m].z(), q[m][0], q[m][1], q[m][2], q[m][3]});
+      }
+      csv.flush();
+      if (!tag) core::logger().info("line '{}' written to {}", m_c.output.lines[l].name, csv.path());
+    }
+  }
+
+ private:
+  const config::CaseConfig& m_c;
+  std::string m_dir;
+  std::vector<Sampler> m_lines;
+  std::unique_ptr<Sampler> m_probes;
+  std::unique_ptr<io::CsvWriter> m_probe_csv;
+};
 
 }  // namespace
 
@@ -145,6 +208,8 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
              dec.dims[2], local.dims().ni, local.dims().nj, local.dims().nk);
   }
   flow::BlockSolver solver(local, local_bc, p, coupling);
+  Probes probes(c, solver, extra, out_dir);
+  const std::int64_t every = c.output.sample_every_steps;
   solver.initialize(flow::State(fc.initial_pressure, fc.initial_velocity[0], fc.initial_velocity[1],
                                 fc.initial_velocity[2]),
                     c.time.start);
@@ -188,12 +253,14 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       line.add("res", st.relative_residual, "{:.2e}").add("div", st.max_divergence, "{:.2e}");
       line.add("dt_wall", core::wall_seconds() - w0, "{:.3f}");
       log.info("{}", line.str());
+      if (every > 0 && n % every == 0 && n != d.steps) probes.write(solver, n, t, true);
       if (auto pr = progress.update(n, core::wall_seconds() - wall0)) log.info("{}", *pr);
     }
   }
   {
     core::PhaseTimers::Scope scope(timers, "output");
-    write_lines(c, solver, extra, out_dir);
+    const bool steady = c.time.mode == "steady";
+    probes.write(solver, steady ? 0 : d.steps, steady ? c.time.start : c.time.start + d.steps * d.dt, false);
   }
   const double wall = core::wall_seconds() - wall0;
   log.info("done in {:.2f} s wall", wall);

@@ -345,6 +345,25 @@ TEST(Cli, Plot3dGridsAreCheckedAndBadOnesRefused) {
   EXPECT_TRUE(contains(truncated, "truncated")) << truncated.output;
 }
 
+TEST(Cli, FlowRunWritesLinesAndProbesAndRefusesOutsidePoints) {
+  const fs::path out = scratch("probes");
+  const std::string small = kCases + "validation/cavity.yaml --output " + out.string() +
+                            " --set 'grid.blocks[0].dims=[17,17,3]' --set flow.steady_max_iterations=300"
+                            " --set 'output.probes=[{name: centre, point: [0.5, 0.5, 0.0]}, {name: lid, point: [0.5, 1.0, 0.0]}]'";
+  const Result r = run(small);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r, "it=100 rel_res=")) << r.output;  // the key=value monitor line
+  const Csv probes = read_csv(out / "probes.csv");
+  ASSERT_EQ(probes.rows.size(), 2u);
+  EXPECT_EQ(probes.at(1, "u"), 1.0);  // on the lid
+  const Csv line = read_csv(out / "lines" / "u_vertical.csv");
+  EXPECT_NEAR(probes.at(0, "u"), line.at(64, "u"), 1e-12);  // the same point through the line
+  EXPECT_NEAR(line.at(64, "s"), 0.5, 1e-12);
+  const Result bad = run(small + " --set 'output.probes=[{name: far, point: [3.0, 0.5, 0.0]}]'");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_TRUE(contains(bad, "output.probes: point (3, 0.5, 0) lies outside the grid")) << bad.output;
+}
+
 TEST(Cli, WhatThisVersionCannotRunIsSaidPlainly) {
   const fs::path out = scratch("not_yet");
   const Result r = run(kTethered + " --output " + out.string());
