@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 
@@ -72,6 +73,14 @@ std::vector<grid::Block> build_grids(const config::CaseConfig& c, const config::
         if (cg.uniform_min) lo = (*cg.uniform_min)[a], hi = (*cg.uniform_max)[a];
         axes[a] = grid::stretched_axis(static_cast<int>((*bc.dims)[a]), cg.extent_min[a], cg.extent_max[a], lo, hi,
                                        cg.max_stretch_ratio, fmt::format("{} axis {}", what, names[a]));
+        if (cg.wall_clustering[a] > 0) {
+          const double cl = cg.wall_clustering[a], a0 = cg.extent_min[a], a1 = cg.extent_max[a];
+          const int np = static_cast<int>(axes[a].size());
+          for (int m = 0; m < np; ++m) {
+            const double s01 = double(m) / (np - 1);
+            axes[a][m] = a0 + (a1 - a0) * 0.5 * (1.0 + std::tanh(cl * (s01 - 0.5)) / std::tanh(0.5 * cl));
+          }
+        }
       }
       b = grid::make_cartesian(bc.name, axes, g);
     } else if (bc.generator == "sphere") {

@@ -218,6 +218,10 @@ void check_grid(CaseConfig& c, Diagnostics& d) {
                                 g.extent_max[a], a, g.extent_min[a]));
           }
         }
+        if (g.uniform_min && (g.wall_clustering[0] > 0 || g.wall_clustering[1] > 0 || g.wall_clustering[2] > 0)) {
+          d.error(path + ".cartesian.wall_clustering",
+                  fmt::format("block '{}': wall_clustering and a uniform core exclude each other", b.name));
+        }
         if (g.uniform_min.has_value() != g.uniform_max.has_value()) {
           d.error(path + ".cartesian", fmt::format("block '{}': give both uniform_min and uniform_max, or neither", b.name));
         } else if (g.uniform_min) {

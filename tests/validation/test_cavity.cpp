@@ -1,6 +1,6 @@
-// Lid-driven cavity at Re = 100 on 65 x 65 against Ghia, Ghia & Shin (1982), Tables I and II:
-// u on the vertical and v on the horizontal centre line within an RMS of 1.5% of the lid speed,
-// run as a user runs it (the shipped case through the executable).
+// Lid-driven cavity against Ghia, Ghia & Shin (1982), Tables I and II: u on the vertical and v on the
+// horizontal centre line, Re = 100 on 65 x 65 within an RMS of 1.5% of the lid speed and Re = 1000 on
+// a wall-clustered 97 x 97 grid within 2.5%, run as a user runs them (the shipped cases).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -59,31 +59,44 @@ int run(const std::string& args, std::string& output) {
 
 }  // namespace
 
-TEST(Cavity, Re100On65x65MatchesGhia) {
-  const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / "cavity_re100";
+/// Runs a shipped cavity case and returns the RMS differences of u and v from Ghia's column `col`.
+std::pair<double, double> cavity_rms(const std::string& case_file, const std::string& tag, int col) {
+  const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / tag;
   fs::remove_all(out);
   std::string log;
-  const int code = run(std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/validation/cavity.yaml --output " + out.string(), log);
-  ASSERT_EQ(code, 0) << log;
-  ASSERT_NE(log.find("steady: converged"), std::string::npos) << log;
+  const int code = run(std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/validation/" + case_file + " --output " + out.string(), log);
+  EXPECT_EQ(code, 0) << log;
+  EXPECT_NE(log.find("steady: converged"), std::string::npos) << log;
   const fs::path data = fs::path(FREEFLIGHT_SOURCE_DIR) / "tests" / "validation" / "data";
   const auto ghia_u = read_numbers(data / "ghia1982_u_vertical_centreline.csv");    // y, u_re100, u_re1000
   const auto ghia_v = read_numbers(data / "ghia1982_v_horizontal_centreline.csv");  // x, v_re100, v_re1000
   const auto u_line = read_numbers(out / "lines" / "u_vertical.csv");               // s, x, y, z, p, u, v, w
   const auto v_line = read_numbers(out / "lines" / "v_horizontal.csv");
-  ASSERT_EQ(ghia_u.size(), 17u);
-  ASSERT_EQ(u_line.size(), 129u);
+  EXPECT_EQ(ghia_u.size(), 17u);
+  EXPECT_EQ(u_line.size(), 129u);
   double su = 0.0, sv = 0.0;
   for (const auto& g : ghia_u) {
     const double u = sample(u_line, 2, 5, g[0]);
-    su += (u - g[1]) * (u - g[1]);
+    su += (u - g[col]) * (u - g[col]);
   }
   for (const auto& g : ghia_v) {
     const double v = sample(v_line, 1, 6, g[0]);
-    sv += (v - g[1]) * (v - g[1]);
+    sv += (v - g[col]) * (v - g[col]);
   }
-  const double rms_u = std::sqrt(su / ghia_u.size()), rms_v = std::sqrt(sv / ghia_v.size());
+  return {std::sqrt(su / ghia_u.size()), std::sqrt(sv / ghia_v.size())};
+}
+
+TEST(Cavity, Re100On65x65MatchesGhia) {
+  const auto [rms_u, rms_v] = cavity_rms("cavity.yaml", "cavity_re100", 1);
   std::printf("cavity Re=100 65x65: RMS(u - Ghia) = %.4f, RMS(v - Ghia) = %.4f of the lid speed\n", rms_u, rms_v);
   EXPECT_LT(rms_u, 0.015);
   EXPECT_LT(rms_v, 0.015);
+}
+
+TEST(Cavity, Re1000OnAStretched97x97MatchesGhia) {
+  const auto [rms_u, rms_v] = cavity_rms("cavity_re1000.yaml", "cavity_re1000", 2);
+  std::printf("cavity Re=1000 97x97 stretched: RMS(u - Ghia) = %.4f, RMS(v - Ghia) = %.4f of the lid speed\n", rms_u,
+              rms_v);
+  EXPECT_LT(rms_u, 0.025);
+  EXPECT_LT(rms_v, 0.025);
 }

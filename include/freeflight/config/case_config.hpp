@@ -159,6 +159,7 @@ struct CartesianGenerator {
   std::optional<Vec3> uniform_min;
   std::optional<Vec3> uniform_max;
   double max_stretch_ratio = 1.2;
+  Vec3 wall_clustering{0.0, 0.0, 0.0};
 
   template <class V>
   void fields(V& v) {
@@ -169,6 +170,9 @@ struct CartesianGenerator {
     v("uniform_max", uniform_max, "L_ref", Rule::any(), "Upper corner of the uniformly spaced core.");
     v("max_stretch_ratio", max_stretch_ratio, "", Rule::range(1.0, 2.0),
       "Largest ratio of neighbouring spacings outside the core.");
+    v("wall_clustering", wall_clustering, "", Rule::range(0.0, 10.0),
+      "Per axis: > 0 clusters the points towards both ends, x = (1 + tanh(c (s - 1/2)) / tanh(c/2)) / 2 of the "
+      "extent (e.g. a cavity's walls); 0: uniform or the uniform core above. Not with uniform_min/max.");
   }
 };
 
