@@ -171,6 +171,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   p.max_subiterations = static_cast<int>(fc.max_subiterations);
   p.residual_drop = fc.residual_drop;
   p.divergence_tolerance = fc.divergence_tolerance;
+  p.wall_acceleration = fc.wall_pressure == "acceleration";
   // Decomposition over the ranks: the block is cut into parts along its non-periodic directions; the
   // parts exchange two ghost layers and their norms; LU-SGS sweeps each part with lagged halo values.
   const grid::Block& global = blocks[0];

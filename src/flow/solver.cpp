@@ -24,6 +24,97 @@ double limited(const std::string& limiter, double a, double b) {
 
 }  // namespace
 
+void BlockSolver::fill_ghost_band(std::vector<double>& a) const {
+  // Values two nested differences cannot reach: from the periodic partner or the nearest real point.
+  const grid::Dims n = m_block.dims();
+  const int g = m_block.ghosts(), ext[3] = {n.ni, n.nj, n.nk};
+  for (int d = 0; d < 3; ++d)
+    for (int k = -g; k < n.nk + g; ++k)
+      for (int j = -g; j < n.nj + g; ++j)
+        for (int i = -g; i < n.ni + g; ++i) {
+          int idx[3] = {i, j, k};
+          const int c = idx[d];
+          if (c >= 0 && c < ext[d]) continue;
+          int src[3] = {i, j, k};
+          src[d] = m_periodic[d] ? (c < 0 ? c + ext[d] - 1 : c - ext[d] + 1) : (c < 0 ? 0 : ext[d] - 1);
+          a[m_block.index(i, j, k)] = a[m_block.index(src[0], src[1], src[2])];
+        }
+}
+
+void BlockSolver::set_motion(const RigidMotion& m) {
+  if (m_coupling.decomposed) {
+    throw core::InputError("moving grids in a decomposed flow run are not implemented yet (run on one rank)");
+  }
+  m_moving = true;
+  const std::size_t N = m_block.size();
+  const grid::Dims n = m_block.dims();
+  const int g = m_block.ghosts();
+  for (std::size_t q = 0; q < N; ++q) {
+    const Vec3 x = m.R * Vec3(m_x0[0][q], m_x0[1][q], m_x0[2][q]) + m.p;
+    m_block.x()[q] = x.x(), m_block.y()[q] = x.y(), m_block.z()[q] = x.z();
+    const Vec3 r = x - m.p;
+    const Vec3 xt = m.v + m.w.cross(r), at = m.a + m.alpha.cross(r) + m.w.cross(m.w.cross(r));
+    for (int c = 0; c < 3; ++c) m_xt[c][q] = xt[c], m_at[c][q] = at[c];
+    for (int d = 0; d < 3; ++d) {
+      const Vec3 S = m.R * Vec3(m_S0[d][0][q], m_S0[d][1][q], m_S0[d][2][q]);
+      for (int c = 0; c < 3; ++c) m_S[d][c][q] = S[c];
+    }
+  }
+  // T_d ~ r x S_d in the conservative form, from the current coordinates relative to p.
+  std::array<std::vector<double>, 3> r;
+  std::vector<double> r2(N);
+  for (int c = 0; c < 3; ++c) r[c].assign(N, 0.0);
+  for (std::size_t q = 0; q < N; ++q) {
+    r[0][q] = m_block.x()[q] - m.p.x(), r[1][q] = m_block.y()[q] - m.p.y(), r[2][q] = m_block.z()[q] - m.p.z();
+    r2[q] = r[0][q] * r[0][q] + r[1][q] * r[1][q] + r[2][q] * r[2][q];
+  }
+  auto in_band = [&](int i, int j, int k, int margin) {
+    return i >= -g + margin && i < n.ni + g - margin && j >= -g + margin && j < n.nj + g - margin &&
+           k >= -g + margin && k < n.nk + g - margin;
+  };
+  std::array<std::array<std::vector<double>, 3>, 3> w;  // w[dir][c] = r^2 delta_dir r_c
+  for (int d = 0; d < 3; ++d)
+    for (int c = 0; c < 3; ++c) {
+      w[d][c].assign(N, 0.0);
+      for (int k = -g; k < n.nk + g; ++k)
+        for (int j = -g; j < n.nj + g; ++j)
+          for (int i = -g; i < n.ni + g; ++i) {
+            if (!in_band(i, j, k, 1)) continue;
+            const std::size_t q = m_block.index(i, j, k);
+            w[d][c][q] = r2[q] * grid::central_difference(m_block, r[c], d, i, j, k);
+          }
+    }
+  for (int d = 0; d < 3; ++d) {
+    const int d1 = (d + 1) % 3, d2 = (d + 2) % 3;
+    m_kt[d].assign(N, 0.0);
+    for (int k = -g; k < n.nk + g; ++k)
+      for (int j = -g; j < n.nj + g; ++j)
+        for (int i = -g; i < n.ni + g; ++i) {
+          if (!in_band(i, j, k, 2)) continue;
+          const std::size_t q = m_block.index(i, j, k);
+          Vec3 T;
+          for (int c = 0; c < 3; ++c) {
+            T[c] = 0.5 * (grid::central_difference(m_block, w[d1][c], d2, i, j, k) -
+                          grid::central_difference(m_block, w[d2][c], d1, i, j, k));
+          }
+          const Vec3 S(m_S[d][0][q], m_S[d][1][q], m_S[d][2][q]);
+          m_kt[d][q] = -m.v.dot(S) - m.w.dot(T);
+        }
+    fill_ghost_band(m_kt[d]);
+  }
+  // Face area vectors follow the rotation; the viscous coefficients are invariant.
+  for (int d = 0; d < 3; ++d) {
+    const int* sd = kStep[d];
+    for (int k = -g; k < n.nk + g; ++k)
+      for (int j = -g; j < n.nj + g; ++j)
+        for (int i = -g; i < n.ni + g; ++i) {
+          if (!m_block.contains(i + sd[0], j + sd[1], k + sd[2])) continue;
+          const std::size_t p0 = m_block.index(i, j, k), p1 = m_block.index(i + sd[0], j + sd[1], k + sd[2]);
+          for (int c = 0; c < 3; ++c) m_face_S[d][c][p0] = 0.5 * (m_S[d][c][p0] + m_S[d][c][p1]);
+        }
+  }
+}
+
 std::optional<std::array<int, 3>> BlockSolver::pressure_reference(const grid::Dims& n,
                                                                   const std::array<FaceBc, 6>& faces) {
   for (const auto& f : faces)
@@ -109,6 +200,13 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
           for (int e = 0; e < 3; ++e) m_face_g[d][e][p0] = vol > 0 ? m_p.nu * Sd.dot(Se[e]) / vol : 0.0;
         }
   }
+  for (int c = 0; c < 3; ++c) {
+    m_x0[c] = c == 0 ? m_block.x() : (c == 1 ? m_block.y() : m_block.z());
+    m_xt[c].assign(N, 0.0);
+    m_at[c].assign(N, 0.0);
+  }
+  m_S0 = m_S;
+  m_wall_acceleration = params.wall_acceleration;
   m_iblank.assign(N, kField);
   const auto reference = m_coupling.decomposed ? m_coupling.pressure_reference : pressure_reference(n, faces);
   if (reference) m_pressure_reference = m_block.index((*reference)[0], (*reference)[1], (*reference)[2]);
@@ -218,10 +316,20 @@ void BlockSolver::apply_bcs(double t) {
         const std::size_t nb0 = at(d, edge, a, b), nb1 = at(d, edge + inward, a, b), nb2 = at(d, edge + 2 * inward, a, b);
         // Boundary point.
         switch (bc.type) {
-          case BcType::kWall:
-            m_q[1][nb0] = vel.x(), m_q[2][nb0] = vel.y(), m_q[3][nb0] = vel.z();
-            m_q[0][nb0] = (4.0 * m_q[0][nb1] - m_q[0][nb2]) / 3.0;  // dp/dn = 0, second order
+          case BcType::kWall: {
+            // No slip on a wall moving with the block (plus the face's own velocity).
+            m_q[1][nb0] = vel.x() + m_xt[0][nb0], m_q[2][nb0] = vel.y() + m_xt[1][nb0], m_q[3][nb0] = vel.z() + m_xt[2][nb0];
+            // dp/ds = -a_wall . s along the grid line leaving the wall (0 on a fixed wall), second order.
+            double G = 0.0, ds = 0.0;
+            if (m_moving && m_wall_acceleration) {
+              const Vec3 s_vec(m_block.x()[nb1] - m_block.x()[nb0], m_block.y()[nb1] - m_block.y()[nb0],
+                               m_block.z()[nb1] - m_block.z()[nb0]);
+              ds = s_vec.norm();
+              if (ds > 0) G = -Vec3(m_at[0][nb0], m_at[1][nb0], m_at[2][nb0]).dot(s_vec / ds);
+            }
+            m_q[0][nb0] = (4.0 * m_q[0][nb1] - m_q[0][nb2] - 2.0 * ds * G) / 3.0;
             break;
+          }
           case BcType::kInlet:
             m_q[1][nb0] = vel.x(), m_q[2][nb0] = vel.y(), m_q[3][nb0] = vel.z();
             m_q[0][nb0] = m_q[0][nb1];

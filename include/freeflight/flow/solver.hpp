@@ -42,10 +42,18 @@ struct FlowParams {
   int max_subiterations = 50;
   double residual_drop = 1e-3;
   double divergence_tolerance = 1e-4;
+  bool wall_acceleration = true;  ///< moving walls: dp/dn = -a_wall . n (false: dp/dn = 0)
 };
 
 /// Point classes of the overset method (design.md): solved, blanked out, or set from a donor.
 enum Iblank : std::int8_t { kHole = 0, kField = 1, kFringe = -1 };
+
+/// A rigid motion of a block at one instant, relative to its position at construction:
+/// x = R x0 + p; grid velocity v + w x (x - p); acceleration a + alpha x r + w x (w x r).
+struct RigidMotion {
+  core::Mat3 R = core::Mat3::Identity();
+  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), w = Vec3::Zero(), a = Vec3::Zero(), alpha = Vec3::Zero();
+};
 
 /// How a block that is one rank's part of a decomposed block talks to the others (set by the caller,
 /// which owns the MPI side; the flow module stays free of MPI). Default: a whole block on one rank.
@@ -89,6 +97,13 @@ class BlockSolver {
   /// then applies the boundary conditions.
   void set_state(const std::function<State(const Vec3&)>& f, double t);
 
+  /// Moves the block rigidly (coordinates, metrics, grid terms, wall velocities and accelerations) to
+  /// the pose of the next time level; call before step(). The grid terms are built so that the
+  /// discrete geometric conservation law holds exactly: k_t = -v.S - w.T with
+  /// T_d = 1/2 [delta_d2(r^2 delta_d1 x) - delta_d1(r^2 delta_d2 x)] ~ r x S_d, r = x - p, whose
+  /// divergence cancels term by term like the Thomas-Lombard metrics. One rank only in this version.
+  void set_motion(const RigidMotion& m);
+
   /// Kinetic energy 1/2 sum |u|^2 V over the solved points (each periodic seam point once).
   double kinetic_energy() const;
 
@@ -130,6 +145,12 @@ class BlockSolver {
   double m_t = 0.0, m_dt = 0.0;
   int m_levels = 0;  ///< previous time levels available (BDF1 with one, BDF2 with two)
   Coupling m_coupling;
+  std::array<std::vector<double>, 3> m_x0;                  ///< coordinates at construction
+  std::array<std::array<std::vector<double>, 3>, 3> m_S0;   ///< area vectors at construction
+  std::array<std::vector<double>, 3> m_xt, m_at;            ///< grid velocity and acceleration
+  bool m_moving = false;
+  bool m_wall_acceleration = true;  ///< dp/dn = -a.n at moving walls (FlowParams::wall_pressure)
+  void fill_ghost_band(std::vector<double>& a) const;
   void exchange_q();
   std::vector<double> m_work_rho_sum, m_work_rho_v;
   std::array<std::vector<double>, 3> m_work_rho;

@@ -71,3 +71,35 @@ TEST(Solver, UnsupportedFacesAndDivergenceAreReportedPlainly) {
         << e.what();
   }
 }
+
+TEST(Solver, FreeStreamAndRestArePreservedOnARigidlyMovingCurvilinearBlock) {
+  // Translation plus rotation about a tilted axis: the grid terms satisfy the discrete GCL exactly.
+  const grid::Block b = curvilinear(13);
+  const Vec3 v(0.3, -0.1, 0.2), w(0.4, 0.9, -0.5);
+  auto motion = [&](double t) {
+    flow::RigidMotion m;
+    const double angle = w.norm() * t;
+    m.R = Eigen::AngleAxisd(angle, w.normalized()).toRotationMatrix();
+    m.p = v * t;
+    m.v = v;
+    m.w = w;
+    return m;
+  };
+  for (const State& q0 : {State(0.0, 1.0, 0.3, -0.2), State(0.0, 0.0, 0.0, 0.0)}) {
+    std::array<flow::FaceBc, 6> faces;
+    for (auto& f : faces) f.type = flow::BcType::kFarfield;
+    flow::FlowParams p;
+    p.nu = 0.01;
+    p.max_subiterations = 5;
+    flow::BlockSolver s(b, faces, p);
+    s.set_motion(motion(0.0));
+    s.initialize(q0, 0.0);
+    for (int n = 1; n <= 50; ++n) {
+      s.set_motion(motion(0.05 * n));
+      s.step(0.05, 0.05 * n);
+    }
+    EXPECT_LT(max_deviation(s, q0), 1e-10) << q0.transpose();
+  }
+  // With the plain grid terms k_t = -x_t . S the same run drifts to 1.5e-3 (measured): the identity
+  // sum_d delta_d (r x S_d) = 0 then holds only to truncation error (1e-6 on this block).
+}
