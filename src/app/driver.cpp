@@ -119,7 +119,6 @@ int run(const CliOptions& options) {
   // The grid: generated and checked in every mode that has one (a bad grid is bad input, exit 2).
   std::vector<grid::Block> blocks;
   if (cfg.grid) {
-    core::PhaseTimers timers;
     const double t0 = core::wall_seconds();
     blocks = build_grids(cfg, derived, std::filesystem::path(options.case_file).parent_path().string());
     const auto quality = check_grids(cfg, derived, blocks);

@@ -343,8 +343,6 @@ void BlockSolver::apply_bcs(double t) {
             m_q[0][nb0] = bc.pressure;
             break;
           case BcType::kSlip: {
-            int idx0[3], idx1[3];
-            (void)idx0, (void)idx1;
             const Vec3 S(m_S[d][0][nb0], m_S[d][1][nb0], m_S[d][2][nb0]);
             const Vec3 nrm = S.norm() > 0 ? S.normalized() : Vec3::UnitX();
             Vec3 u(m_q[1][nb1], m_q[2][nb1], m_q[3][nb1]);
@@ -375,12 +373,10 @@ void BlockSolver::apply_bcs(double t) {
 
 void BlockSolver::compute_residual() {
   const grid::Dims n = m_block.dims();
-  const std::size_t N = m_block.size();
   for (auto& r : m_res) std::fill(r.begin(), r.end(), 0.0);
   const double beta = m_p.beta, kappa = m_p.kappa;
   const bool unlimited = m_p.limiter == "none";
   auto qat = [&](std::size_t p) { return State(m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]); };
-  (void)N;
   for (int d = 0; d < 3; ++d) {
     const int* s = kStep[d];
     const int ext[3] = {n.ni, n.nj, n.nk};
@@ -531,8 +527,7 @@ void BlockSolver::lusgs() {
   }
 }
 
-IterationStats BlockSolver::iterate(bool unsteady) {
-  (void)unsteady;
+IterationStats BlockSolver::iterate() {
   compute_residual();
   add_time_terms();
   IterationStats st;
@@ -568,7 +563,7 @@ IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, i
   IterationStats st;
   double first = 0.0;
   for (int it = 1; it <= max_iterations; ++it) {
-    IterationStats s = iterate(false);
+    IterationStats s = iterate();
     const double norm = std::sqrt(s.residual[0] * s.residual[0] / (m_p.beta * m_p.beta) + s.residual[1] * s.residual[1] +
                                   s.residual[2] * s.residual[2] + s.residual[3] * s.residual[3]);
     if (it == 1) first = norm > 0 ? norm : 1.0;
@@ -593,7 +588,7 @@ IterationStats BlockSolver::step(double dt, double t_new) {
   IterationStats st;
   double first = 0.0;
   for (int it = 1; it <= m_p.max_subiterations; ++it) {
-    IterationStats s = iterate(true);
+    IterationStats s = iterate();
     const double norm = std::sqrt(s.residual[0] * s.residual[0] / (m_p.beta * m_p.beta) + s.residual[1] * s.residual[1] +
                                   s.residual[2] * s.residual[2] + s.residual[3] * s.residual[3]);
     if (it == 1) first = norm > 0 ? norm : 1.0;

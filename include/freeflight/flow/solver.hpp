@@ -127,7 +127,7 @@ class BlockSolver {
   void apply_bcs(double t);
   void compute_residual();
   void add_time_terms();
-  IterationStats iterate(bool unsteady);
+  IterationStats iterate();
   void lusgs();
   bool active(int i, int j, int k) const { return m_active[m_block.index(i, j, k)] != 0; }
 
