@@ -25,7 +25,8 @@ double limited(const std::string& limiter, double a, double b) {
 }  // namespace
 
 void BlockSolver::fill_ghost_band(std::vector<double>& a) const {
-  // Values two nested differences cannot reach: from the periodic partner or the nearest real point.
+  // Values two nested differences cannot reach: from the periodic partner or the nearest real point;
+  // next to a neighbouring rank (kHalo) the cut-out block already holds the neighbour's real values.
   const grid::Dims n = m_block.dims();
   const int g = m_block.ghosts(), ext[3] = {n.ni, n.nj, n.nk};
   for (int d = 0; d < 3; ++d)
@@ -35,6 +36,7 @@ void BlockSolver::fill_ghost_band(std::vector<double>& a) const {
           int idx[3] = {i, j, k};
           const int c = idx[d];
           if (c >= 0 && c < ext[d]) continue;
+          if (m_faces[2 * d + (c < 0 ? 0 : 1)].type == BcType::kHalo) continue;
           int src[3] = {i, j, k};
           src[d] = m_periodic[d] ? (c < 0 ? c + ext[d] - 1 : c - ext[d] + 1) : (c < 0 ? 0 : ext[d] - 1);
           a[m_block.index(i, j, k)] = a[m_block.index(src[0], src[1], src[2])];
@@ -155,28 +157,11 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
       throw core::InputError(fmt::format("block '{}': a periodic face needs a periodic opposite face", block.name()));
     }
   }
-  // Metrics exist on the real points (two nested differences); give the ghost band the values of its
-  // periodic partner or of the nearest real point, so that face fluxes next to boundaries have metrics.
+  // Metrics exist on the real points (two nested differences); the ghost band takes the values of
+  // its periodic partner or of the nearest real point, so face fluxes next to boundaries have metrics.
   const grid::Dims n = m_block.dims();
   const int g = m_block.ghosts(), ext[3] = {n.ni, n.nj, n.nk};
-  auto fill = [&](std::vector<double>& a) {
-    for (int d = 0; d < 3; ++d)
-      for (int k = -g; k < n.nk + g; ++k)
-        for (int j = -g; j < n.nj + g; ++j)
-          for (int i = -g; i < n.ni + g; ++i) {
-            int idx[3] = {i, j, k};
-            const int c = idx[d];
-            if (c >= 0 && c < ext[d]) continue;
-            if (faces[2 * d + (c < 0 ? 0 : 1)].type == BcType::kHalo) continue;  // the neighbour's real metrics
-            int src[3] = {i, j, k};
-            if (m_periodic[d]) {
-              src[d] = c < 0 ? c + ext[d] - 1 : c - ext[d] + 1;
-            } else {
-              src[d] = c < 0 ? 0 : ext[d] - 1;
-            }
-            a[m_block.index(i, j, k)] = a[m_block.index(src[0], src[1], src[2])];
-          }
-  };
+  auto fill = [this](std::vector<double>& a) { fill_ghost_band(a); };
   fill(m_vol);
   for (auto& dir : m_S)
     for (auto& a : dir) fill(a);
