@@ -434,35 +434,36 @@ void BlockSolver::lusgs() {
   const bool unsteady = m_dt > 0;
   const double time_coef = unsteady ? (m_levels >= 2 ? 1.5 : 1.0) / m_dt : 0.0;
   const std::size_t N = m_block.size();
-  // Work arrays kept between calls (allocating them every sweep cost more than the sweep).
+  // Work arrays kept between calls (allocating them every sweep cost more than the sweep); every entry
+  // is overwritten below.
   std::vector<double>& rho_sum = m_work_rho_sum;
   std::vector<double>& rho_v = m_work_rho_v;
   auto& rho = m_work_rho;
-  rho_sum.assign(N, 0.0);
-  rho_v.assign(N, 0.0);
-  for (auto& r : rho) r.assign(N, 0.0);
-  auto metric = [&](int d, std::size_t p) {
-    return FaceMetric{Vec3(m_S[d][0][p], m_S[d][1][p], m_S[d][2][p]), m_kt[d][p]};
-  };
+  rho_sum.resize(N);
+  rho_v.resize(N);
+  m_work_diag_p.resize(N);
+  m_work_diag_u.resize(N);
+  for (auto& r : rho) r.resize(N);
   auto qat = [&](std::size_t p) { return State(m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]); };
   for (std::size_t p = 0; p < N; ++p) {
-    if (m_vol[p] <= 0) continue;
+    rho_sum[p] = rho_v[p] = 0.0;
+    if (m_vol[p] <= 0) {
+      for (int d = 0; d < 3; ++d) rho[d][p] = 0.0;
+      continue;
+    }
+    const State q = qat(p);
     for (int d = 0; d < 3; ++d) {
-      const FaceMetric fm = metric(d, p);
-      rho[d][p] = spectral_radius(qat(p), fm, beta);
-      const double rv = nu * fm.k.squaredNorm() / m_vol[p];
-      rho_v[p] += 2.0 * rv;
+      const FaceMetric fm{Vec3(m_S[d][0][p], m_S[d][1][p], m_S[d][2][p]), m_kt[d][p]};
+      rho[d][p] = spectral_radius(q, fm, beta);
+      rho_v[p] += 2.0 * nu * fm.k.squaredNorm() / m_vol[p];
       rho_sum[p] += rho[d][p];
     }
+    // D = V/dtau + I_m V c/dt + sum(rho) (+ 2 rho_v on momentum); dtau = CFL V / sum(rho + 2 rho_v).
+    const double inv_dtau = (rho_sum[p] + rho_v[p]) / m_p.cfl;
+    m_work_diag_p[p] = 1.0 / (inv_dtau + rho_sum[p]);
+    m_work_diag_u[p] = 1.0 / (inv_dtau + rho_sum[p] + rho_v[p] + time_coef * m_vol[p]);
   }
-  // D = V/dtau + I_m V c/dt + sum(rho) (+ 2 rho_v on momentum); dtau = CFL V / sum(rho + 2 rho_v).
-  auto diag = [&](std::size_t p, int c) {
-    const double spec = rho_sum[p] + rho_v[p];
-    const double inv_dtau = spec / m_p.cfl;
-    double D = inv_dtau + rho_sum[p];
-    if (c > 0) D += rho_v[p] + time_coef * m_vol[p];
-    return D;
-  };
+  auto inv_diag = [&](std::size_t p, int c) { return c == 0 ? m_work_diag_p[p] : m_work_diag_u[p]; };
   auto neighbour_term = [&](int d, std::size_t nb, double sign, const State& dqn) {
     // (A +- rho I)/2 dq at the neighbour, plus the viscous radius on the momentum components. A dq is
     // formed directly: (beta k.du, k dp + U du + u (k.du)).
@@ -489,7 +490,7 @@ void BlockSolver::lusgs() {
           if (!m_active[nb]) continue;
           rhs += neighbour_term(d, nb, +1.0, dq_at(nb));
         }
-        for (int c = 0; c < 4; ++c) m_dq[c][p] = rhs[c] / diag(p, c);
+        for (int c = 0; c < 4; ++c) m_dq[c][p] = rhs[c] * inv_diag(p, c);
       }
   // Backward sweep.
   for (int k = n.nk - 1; k >= 0; --k)
@@ -504,7 +505,7 @@ void BlockSolver::lusgs() {
           if (!m_active[nb]) continue;
           corr += neighbour_term(d, nb, -1.0, dq_at(nb));
         }
-        for (int c = 0; c < 4; ++c) m_dq[c][p] -= corr[c] / diag(p, c);
+        for (int c = 0; c < 4; ++c) m_dq[c][p] -= corr[c] * inv_diag(p, c);
       }
   for (std::size_t p = 0; p < N; ++p) {
     if (!m_active[p] || m_iblank[p] != kField) continue;

@@ -152,7 +152,7 @@ class BlockSolver {
   bool m_wall_acceleration = true;  ///< dp/dn = -a.n at moving walls (FlowParams::wall_pressure)
   void fill_ghost_band(std::vector<double>& a) const;
   void exchange_q();
-  std::vector<double> m_work_rho_sum, m_work_rho_v;
+  std::vector<double> m_work_rho_sum, m_work_rho_v, m_work_diag_p, m_work_diag_u;
   std::array<std::vector<double>, 3> m_work_rho;
   std::size_t m_pressure_reference = static_cast<std::size_t>(-1);  ///< point where p = 0 in a closed domain
 };
