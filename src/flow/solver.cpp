@@ -105,8 +105,15 @@ void BlockSolver::set_motion(const RigidMotion& m) {
     fill_ghost_band(m_kt[d]);
   }
   // Face area vectors follow the rotation; the viscous coefficients are invariant.
+  update_face_area_vectors();
+}
+
+void BlockSolver::update_face_area_vectors() {
+  const grid::Dims n = m_block.dims();
+  const int g = m_block.ghosts();
   for (int d = 0; d < 3; ++d) {
     const int* sd = kStep[d];
+    for (auto& a : m_face_S[d]) a.resize(m_block.size());
     for (int k = -g; k < n.nk + g; ++k)
       for (int j = -g; j < n.nj + g; ++j)
         for (int i = -g; i < n.ni + g; ++i) {
@@ -166,9 +173,10 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
   for (auto& dir : m_S)
     for (auto& a : dir) fill(a);
   // Face metrics between p and p + e_d, stored at p: the mean area vector and the viscous
-  // coefficients nu S_d.S_e / V (fixed grids: computed once).
+  // coefficients nu S_d.S_e / V (invariant under rigid motion: computed once).
+  for (int d = 0; d < 3; ++d) m_face_S[d] = {std::vector<double>(N, 0.0), std::vector<double>(N, 0.0), std::vector<double>(N, 0.0)};
+  update_face_area_vectors();
   for (int d = 0; d < 3; ++d) {
-    for (auto& a : m_face_S[d]) a.assign(N, 0.0);
     for (auto& a : m_face_g[d]) a.assign(N, 0.0);
     const int* sd = kStep[d];
     for (int k = -g; k < n.nk + g; ++k)
@@ -176,13 +184,12 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
         for (int i = -g; i < n.ni + g; ++i) {
           if (!m_block.contains(i + sd[0], j + sd[1], k + sd[2])) continue;
           const std::size_t p0 = m_block.index(i, j, k), p1 = m_block.index(i + sd[0], j + sd[1], k + sd[2]);
-          Vec3 Sd, Se[3];
-          for (int e = 0; e < 3; ++e)
-            Se[e] = 0.5 * Vec3(m_S[e][0][p0] + m_S[e][0][p1], m_S[e][1][p0] + m_S[e][1][p1], m_S[e][2][p0] + m_S[e][2][p1]);
-          Sd = Se[d];
+          const Vec3 Sd(m_face_S[d][0][p0], m_face_S[d][1][p0], m_face_S[d][2][p0]);
           const double vol = 0.5 * (m_vol[p0] + m_vol[p1]);
-          for (int c = 0; c < 3; ++c) m_face_S[d][c][p0] = Sd[c];
-          for (int e = 0; e < 3; ++e) m_face_g[d][e][p0] = vol > 0 ? m_p.nu * Sd.dot(Se[e]) / vol : 0.0;
+          for (int e = 0; e < 3; ++e) {
+            const Vec3 Se = 0.5 * Vec3(m_S[e][0][p0] + m_S[e][0][p1], m_S[e][1][p0] + m_S[e][1][p1], m_S[e][2][p0] + m_S[e][2][p1]);
+            m_face_g[d][e][p0] = vol > 0 ? m_p.nu * Sd.dot(Se) / vol : 0.0;
+          }
         }
   }
   for (int c = 0; c < 3; ++c) {

@@ -151,6 +151,7 @@ class BlockSolver {
   bool m_moving = false;
   bool m_wall_acceleration = true;  ///< dp/dn = -a.n at moving walls (FlowParams::wall_pressure)
   void fill_ghost_band(std::vector<double>& a) const;
+  void update_face_area_vectors();  ///< m_face_S from the node area vectors
   void exchange_q();
   std::vector<double> m_work_rho_sum, m_work_rho_v, m_work_diag_p, m_work_diag_u;
   std::array<std::vector<double>, 3> m_work_rho;
