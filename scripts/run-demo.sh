@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The demonstration: installs what is missing, builds, and runs the default demo.
-# For now (the flow solver is not built yet) it
+# For now (the flier's flow needs the overset coupling, not built yet) it
 #   1. integrates the torque-free rigid body (the intermediate-axis flip) and prints its flips,
 #   2. exports the wing kinematics of the paper's Case 1 and Case 2 and draws Figs. 4 and 5,
-#   3. validates the fruit-fly hover Case 2 and prints its derived quantities (u_ref, Re, k, memory).
+#   3. solves the lid-driven cavity at Re = 100 and compares it with Ghia et al. (about a minute),
+#   4. validates the fruit-fly hover Case 2 and prints its derived quantities (u_ref, Re, k, memory).
 # Later versions run the coarse fruit-fly hover itself.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -29,6 +30,10 @@ mpiexec -n 1 "$ff" kinematics cases/drosophila/case2.yaml --output "$out/kinemat
 /usr/bin/python3 scripts/plot_kinematics.py "$out/kinematics_case1/kinematics.csv" \
   "$out/kinematics_case2/kinematics.csv" --labels "Case 1" "Case 2" --out "$out/figures"
 
-echo "== 3. fruit-fly hover Case 2: validate and print derived quantities (dry run) =="
+echo "== 3. lid-driven cavity, Re = 100, 65 x 65: cases/validation/cavity.yaml =="
+mpiexec -n 1 "$ff" cases/validation/cavity.yaml --output "$out/cavity" --log-level warn
+/usr/bin/python3 scripts/plot_cavity.py "$out/cavity" --out "$out/figures/cavity.png"
+
+echo "== 4. fruit-fly hover Case 2: validate and print derived quantities (dry run) =="
 mpiexec -n 1 "$ff" cases/drosophila/case2.yaml --dry-run --output "$out/case2"
 echo "run-demo.sh: done; outputs in $out"
