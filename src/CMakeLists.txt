@@ -11,7 +11,7 @@ function(freeflight_module name)
 endfunction()
 
 freeflight_module(core
-  SOURCES core/text.cpp core/logger.cpp core/progress.cpp core/files.cpp core/rotation.cpp
+  SOURCES core/text.cpp core/logger.cpp core/progress.cpp core/files.cpp core/rotation.cpp core/signals.cpp
   DEPS Eigen3::Eigen spdlog::spdlog fmt::fmt)
 
 freeflight_module(parallel
@@ -42,12 +42,12 @@ freeflight_module(flow
   DEPS freeflight::core freeflight::grid)
 
 freeflight_module(io
-  SOURCES io/timeseries.cpp io/grid_file.cpp
+  SOURCES io/timeseries.cpp io/grid_file.cpp io/snapshot.cpp
   DEPS freeflight::core freeflight::grid
   PRIVATE_DEPS HDF5::HDF5 MPI::MPI_C)
 
 freeflight_module(app
-  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp app/grids.cpp app/flow_run.cpp
+  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp app/grids.cpp app/flow_run.cpp app/snapshots.cpp
   DEPS freeflight::core freeflight::parallel freeflight::config freeflight::kinematics freeflight::dynamics
        freeflight::grid freeflight::flow freeflight::io
   PRIVATE_DEPS CLI11::CLI11 yaml-cpp)

@@ -53,6 +53,14 @@ freeflight_unit_test(cli_tests
   LABELS cli)
 add_dependencies(cli_tests freeflight)
 
+# Snapshots and restart through the executable, at 1 and 2 ranks (label `cli`).
+freeflight_unit_test(snapshot_tests
+  SOURCES cli/test_snapshots.cpp
+  LIBS freeflight::core
+  LABELS cli)
+target_compile_definitions(snapshot_tests PRIVATE FREEFLIGHT_MPIEXEC="${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root")
+add_dependencies(snapshot_tests freeflight)
+
 # Published data at stated tolerances, through the executable (label `validation`).
 freeflight_unit_test(validation_tests
   SOURCES validation/test_cavity.cpp

@@ -3,6 +3,8 @@
 #include "freeflight/app/grids.hpp"
 #include "freeflight/grid/plot3d.hpp"
 #include "freeflight/io/grid_file.hpp"
+#include "freeflight/io/snapshot.hpp"
+#include "freeflight/core/signals.hpp"
 #include "freeflight/app/runs.hpp"
 
 #include <fmt/format.h>
@@ -98,6 +100,7 @@ int run(const CliOptions& options) {
     overrides.push_back({"output.directory", yaml_quoted(options.output), "--output " + options.output});
   }
 
+  core::install_stop_handlers();
   const config::CaseSource source = read_source(options.case_file);
   const config::CaseConfig cfg = config::load_case(source, overrides);
   const config::Derived derived = config::derive(cfg);
@@ -138,13 +141,11 @@ int run(const CliOptions& options) {
   }
 
   if (!options.restart.empty()) {
-    if (options.dry_run) {
-      log.warn("--restart {}: restarting from snapshots is not implemented yet in this version", options.restart);
-    } else {
-      throw core::InputError(fmt::format(
-          "--restart {}: restarting from HDF5 snapshots is not implemented yet in freeflight {}", options.restart,
-          kVersion));
-    }
+    // Read and verified now (a damaged file is exit 4 before anything runs); checked against the case
+    // by the run itself, which knows its blocks.
+    const io::SnapshotReader r(options.restart);
+    log.info("restart snapshot {}: a '{}' case at step {}, t = {:.6g}{}", options.restart, r.info().case_type,
+             r.info().step, r.info().time, r.info().phase.empty() ? "" : fmt::format(", phase {}", r.info().phase));
   }
 
   if (options.dry_run) {
@@ -160,9 +161,9 @@ int run(const CliOptions& options) {
   }
   const bool no_fluid = cfg.dynamics && cfg.dynamics->aerodynamics != "cfd";
   if (cfg.case_.type == "rigid_body" || (cfg.case_.type == "flier" && no_fluid)) {
-    return run_without_fluid(cfg, derived, out_dir);
+    return run_without_fluid(cfg, derived, out_dir, blocks, options.restart);
   }
-  if (cfg.case_.type == "flow") return run_flow(cfg, derived, blocks, out_dir);
+  if (cfg.case_.type == "flow") return run_flow(cfg, derived, blocks, out_dir, options.restart);
   throw core::InputError(fmt::format(
       "running '{}' cases with the flow solver is not implemented yet in freeflight {} (this version runs "
       "rigid_body cases, fliers with dynamics.aerodynamics none or constant, and `freeflight kinematics`; "

@@ -9,6 +9,9 @@
 #include "freeflight/core/files.hpp"
 #include "freeflight/core/logger.hpp"
 #include "freeflight/core/progress.hpp"
+#include "freeflight/core/signals.hpp"
+#include "freeflight/app/snapshots.hpp"
+#include "freeflight/io/snapshot.hpp"
 #include "freeflight/flow/solver.hpp"
 #include "freeflight/grid/locate.hpp"
 #include "freeflight/io/timeseries.hpp"
@@ -85,8 +88,10 @@ constexpr const char* kSampleUnits =
 /// The case's line and point probes, sampled at the end of a run and every output.sample_every_steps.
 class Probes {
  public:
+  /// `resume_after` >= 0: a restarted run, whose probes.csv keeps the rows up to that step (from this
+  /// folder's file, or else from `earlier_dir`'s, the run that wrote the snapshot).
   Probes(const config::CaseConfig& c, const flow::BlockSolver& s, const std::array<int, 3>& extra,
-         const std::string& out_dir)
+         const std::string& out_dir, std::int64_t resume_after, const std::string& earlier_dir)
       : m_c(c), m_dir(out_dir) {
     for (const auto& line : c.output.lines) {
       const flow::Vec3 a(line.start[0], line.start[1], line.start[2]), b(line.end[0], line.end[1], line.end[2]);
@@ -99,12 +104,21 @@ class Probes {
     if (!pts.empty()) {
       m_probes = std::make_unique<Sampler>(s, pts, extra, "output.probes");
       if (parallel::world_rank() == 0) {
-        m_probe_csv = std::make_unique<io::CsvWriter>(
-            (std::filesystem::path(out_dir) / "probes.csv").string(),
-            std::vector<std::string>{"step", "t", "probe", "s", "x", "y", "z", "p", "u", "v", "w"},
-            std::string("freeflight point probes (probe = index in output.probes), ") + kSampleUnits);
+        const std::string path = (std::filesystem::path(out_dir) / "probes.csv").string();
+        const std::vector<std::string> columns{"step", "t", "probe", "s", "x", "y", "z", "p", "u", "v", "w"};
+        const std::string units = std::string("freeflight point probes (probe = index in output.probes), ") + kSampleUnits;
+        if (resume_after >= 0) {
+          const std::string earlier =
+              earlier_dir.empty() ? std::string() : (std::filesystem::path(earlier_dir) / "probes.csv").string();
+          m_probe_csv = std::make_unique<io::CsvWriter>(path, columns, units, resume_after, earlier);
+        } else {
+          m_probe_csv = std::make_unique<io::CsvWriter>(path, columns, units);
+        }
       }
     }
+  }
+  void flush() {
+    if (m_probe_csv) m_probe_csv->flush();
   }
   /// Samples the probes (every call) and writes the lines as NAME.csv, or NAME_stepN.csv when `tag`.
   void write(const flow::BlockSolver& s, std::int64_t step, double t, bool tag) {
@@ -145,10 +159,60 @@ class Probes {
   std::unique_ptr<io::CsvWriter> m_probe_csv;
 };
 
+/// The real points of a block array, i fastest.
+std::vector<double> real_points(const grid::Block& b, const std::vector<double>& a) {
+  std::vector<double> out;
+  out.reserve(static_cast<std::size_t>(b.dims().points()));
+  for (int k = 0; k < b.dims().nk; ++k)
+    for (int j = 0; j < b.dims().nj; ++j)
+      for (int i = 0; i < b.dims().ni; ++i) out.push_back(a[b.index(i, j, k)]);
+  return out;
+}
+
+constexpr const char* kVar[4] = {"p", "u", "v", "w"};
+constexpr const char* kVarUnits[4] = {"rho u_ref^2 (non-dimensional pressure)", "u_ref", "u_ref", "u_ref"};
+
+/// One snapshot of a flow run: the header, the block's coordinates, the solution at both time levels,
+/// iblank and the vorticity (for ParaView).
+void write_flow_snapshot(SnapshotSeries& series, const flow::BlockSolver& s, const io::Hyperslab& part,
+                         const io::SnapshotInfo& info, const std::string& blocks) {
+  const std::string path = series.path(info.step);
+  {
+    io::SnapshotWriter w(path);
+    w.info(info);
+    w.attribute("/", "blocks", blocks);
+    const grid::Block& b = s.block();
+    const std::string g = "blocks/" + b.name();
+    w.field(g, "x", part, real_points(b, b.x()), "L_ref");
+    w.field(g, "y", part, real_points(b, b.y()), "L_ref");
+    w.field(g, "z", part, real_points(b, b.z()), "L_ref");
+    for (int c = 0; c < 4; ++c) {
+      w.field(g, kVar[c], part, s.real_values(0, c), kVarUnits[c]);
+      w.field(g, std::string(kVar[c]) + "_previous", part, s.real_values(1, c), kVarUnits[c]);
+    }
+    std::vector<std::int8_t> ib;
+    ib.reserve(part.size());
+    for (int k = 0; k < b.dims().nk; ++k)
+      for (int j = 0; j < b.dims().nj; ++j)
+        for (int i = 0; i < b.dims().ni; ++i) ib.push_back(s.iblank()[b.index(i, j, k)]);
+    w.field(g, "iblank", part, ib, "1 field point, 0 hole, -1 fringe receiver");
+    const auto vort = s.vorticity();
+    for (int c = 0; c < 3; ++c) w.field(g, fmt::format("vorticity_{}", "xyz"[c]), part, vort[c], "u_ref / L_ref");
+    w.commit();
+  }
+  io::XdmfBlock xb;
+  xb.name = s.block().name();
+  xb.dims = part.global;
+  xb.scalars = {"p", "iblank"};
+  xb.vectors = {{"velocity", {"u", "v", "w"}}, {"vorticity", {"vorticity_x", "vorticity_y", "vorticity_z"}}};
+  series.add(info.step, info.time, {xb});
+  core::logger().info("snapshot written: {} (step {}, t = {:.6g})", path, info.step, info.time);
+}
+
 }  // namespace
 
 int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::vector<grid::Block>& blocks,
-             const std::string& out_dir) {
+             const std::string& out_dir, const std::string& restart) {
   auto& log = core::logger();
   if (blocks.size() != 1) {
     throw core::InputError(fmt::format("this flow case has {} blocks: several blocks need the overset coupling, which "
@@ -171,7 +235,9 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   p.max_subiterations = static_cast<int>(fc.max_subiterations);
   p.residual_drop = fc.residual_drop;
   p.divergence_tolerance = fc.divergence_tolerance;
-  p.wall_acceleration = fc.wall_pressure == "acceleration";
+  p.wall_pressure = fc.wall_pressure == "acceleration"    ? flow::WallPressure::kAcceleration
+                    : fc.wall_pressure == "zero_gradient" ? flow::WallPressure::kZeroGradient
+                                                          : flow::WallPressure::kExtrapolate;
   // Decomposition over the ranks: the block is cut into parts along its non-periodic directions; the
   // parts exchange two ghost layers and their norms; LU-SGS sweeps each part with lagged halo values.
   const grid::Block& global = blocks[0];
@@ -180,12 +246,14 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   flow::Coupling coupling;
   std::array<int, 3> extra{0, 0, 0};
   std::unique_ptr<parallel::Halo> halo;
+  std::array<int, 3> part_begin{0, 0, 0};
   if (parallel::world_size() > 1) {
     const grid::Dims n = global.dims();
     const std::array<bool, 3> splittable{fbc[0].type != flow::BcType::kPeriodic, fbc[2].type != flow::BcType::kPeriodic,
                                          fbc[4].type != flow::BcType::kPeriodic};
     const parallel::Decomposition dec = parallel::decompose({n.ni, n.nj, n.nk}, splittable, 4);
     local = grid::cut(global, dec.begin, dec.end);
+    part_begin = {dec.begin[0], dec.begin[1], dec.begin[2]};
     for (int f = 0; f < 6; ++f) {
       if (dec.neighbour[f] >= 0) local_bc[f].type = flow::BcType::kHalo;
       if (f % 2 == 1 && dec.neighbour[f] >= 0) extra[f / 2] = 1;
@@ -209,14 +277,79 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
              dec.dims[2], local.dims().ni, local.dims().nj, local.dims().nk);
   }
   flow::BlockSolver solver(local, local_bc, p, coupling);
-  Probes probes(c, solver, extra, out_dir);
-  const std::int64_t every = c.output.sample_every_steps;
-  solver.initialize(flow::State(fc.initial_pressure, fc.initial_velocity[0], fc.initial_velocity[1],
-                                fc.initial_velocity[2]),
-                    c.time.start);
   core::PhaseTimers timers;
+  const grid::Dims gn = global.dims();
+  io::Hyperslab part;
+  part.global = {gn.ni, gn.nj, gn.nk};
+  part.count = {local.dims().ni, local.dims().nj, local.dims().nk};
+  part.begin = part_begin;
+  const std::string blocks_text = block_list({global.name()}, {part.global});
+  const bool steady = c.time.mode == "steady";
+  std::int64_t first_step = 0;
+  std::string earlier_dir;
+  if (!restart.empty()) {
+    const io::SnapshotReader r(restart);
+    check_restart(r, c, d, blocks_text);
+    const std::string g = "blocks/" + global.name();
+    std::array<std::vector<double>, 4> current, previous;
+    for (int v = 0; v < 4; ++v) {
+      current[v] = r.field(g, kVar[v], part);
+      previous[v] = r.field(g, std::string(kVar[v]) + "_previous", part);
+    }
+    solver.restore(current, previous, r.info().time_levels, r.info().time);
+    first_step = steady ? 0 : r.info().step;
+    earlier_dir = std::filesystem::path(restart).parent_path().parent_path().string();
+    log.info("restart from {}: step {}, t = {:.6g}, written by {} on {} rank{}", restart, r.info().step, r.info().time,
+             r.info().code_version, r.info().ranks, r.info().ranks == 1 ? "" : "s");
+  } else {
+    if (fc.initial_condition == "taylor_green") {
+      solver.set_state(
+          [](const flow::Vec3& x) {
+            return flow::State(0.25 * (std::cos(2 * x.x()) + std::cos(2 * x.y())), std::sin(x.x()) * std::cos(x.y()),
+                               -std::cos(x.x()) * std::sin(x.y()), 0.0);
+          },
+          c.time.start);
+    } else {
+      solver.initialize(flow::State(fc.initial_pressure, fc.initial_velocity[0], fc.initial_velocity[1],
+                                    fc.initial_velocity[2]),
+                        c.time.start);
+    }
+  }
+  Probes probes(c, solver, extra, out_dir, restart.empty() ? -1 : first_step, earlier_dir);
+  // The run's history, one row per step (or per 100 pseudo-time iterations in steady mode).
+  std::unique_ptr<io::CsvWriter> history;
+  if (parallel::world_rank() == 0) {
+    const std::string path = (std::filesystem::path(out_dir) / "flow_history.csv").string();
+    const std::vector<std::string> columns{"step", "t", "kinetic_energy", "subiterations", "relative_residual",
+                                           "res_p", "res_u", "res_v", "res_w", "max_div"};
+    const std::string units =
+        "freeflight flow history, non-dimensional: t [t_ref]; kinetic_energy = 1/2 sum |u|^2 V over the solved points "
+        "[rho u_ref^2 L_ref^3]; subiterations (steady: iterations); relative_residual = L2 of the residual over its "
+        "first value in the step; res_* RMS of R/V per equation; max_div = max |div u| [u_ref/L_ref]";
+    history = restart.empty() ? std::make_unique<io::CsvWriter>(path, columns, units)
+                              : std::make_unique<io::CsvWriter>(
+                                    path, columns, units, first_step,
+                                    (std::filesystem::path(earlier_dir) / "flow_history.csv").string());
+  }
+  auto history_row = [&](std::int64_t step, double t, const flow::IterationStats& st) {
+    double ke = solver.kinetic_energy();
+    parallel::sum_all(&ke, 1);
+    if (!history) return;
+    history->row({double(step), t, ke, double(st.iterations), st.relative_residual, st.residual[0], st.residual[1],
+                  st.residual[2], st.residual[3], st.max_divergence});
+  };
+  if (restart.empty() && !steady) history_row(0, c.time.start, flow::IterationStats{});
+  const std::int64_t every = c.output.sample_every_steps;
+  SnapshotSeries series(out_dir, c.output.snapshots.keep);
+  const std::int64_t snap_every = c.output.snapshots.every_steps;
+  auto snapshot = [&](std::int64_t step, double t) {
+    core::PhaseTimers::Scope scope(timers, "snapshots");
+    write_flow_snapshot(series, solver, part, snapshot_info(c, step, t, steady ? 0.0 : d.dt, 0.0, "", solver.time_levels()),
+                        blocks_text);
+  };
   const double wall0 = core::wall_seconds();
-  if (c.time.mode == "steady") {
+  int stopped = 0;  // the stop signal that ended the run early, if any
+  if (steady) {
     const int max_it = static_cast<int>(fc.steady_max_iterations);
     core::Progress progress(max_it, c.output.progress_interval_s);
     log.info("run: steady, up to {} pseudo-time iterations to a relative residual of {:.3g} (Re = {:.6g}, beta = {:.6g})",
@@ -231,16 +364,21 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
         line.add("div", s.max_divergence, "{:.3e}");
         log.info("{}", line.str());
         if (auto pr = progress.update(s.iterations, core::wall_seconds() - wall0)) log.info("{}", *pr);
+        history_row(s.iterations, c.time.start, s);
+        stopped = parallel::max_over_ranks(core::stop_signal());
+        return stopped == 0;
       });
     }
     solver.check_finite(st.iterations);
     log.info("steady: {} after {} iterations, relative residual {:.3e}, max |div u| {:.3e} at ({}, {}, {})",
-             st.converged ? "converged" : "NOT converged (iteration limit)", st.iterations, st.relative_residual,
-             st.max_divergence, st.worst[0] + 1, st.worst[1] + 1, st.worst[2] + 1);
+             st.converged ? "converged" : (stopped ? "stopped by a signal" : "NOT converged (iteration limit)"),
+             st.iterations, st.relative_residual, st.max_divergence, st.worst[0] + 1, st.worst[1] + 1, st.worst[2] + 1);
+    snapshot(st.iterations, c.time.start);
   } else {
-    core::Progress progress(d.steps, c.output.progress_interval_s);
+    core::Progress progress(std::max<std::int64_t>(d.steps - first_step, 1), c.output.progress_interval_s);
     log.info("run: unsteady, {} steps of dt = {:.6g} (Re = {:.6g}, beta = {:.6g})", d.steps, d.dt, d.reynolds, p.beta);
-    for (std::int64_t n = 1; n <= d.steps; ++n) {
+    if (first_step > 0) log.info("continuing from step {} to step {}", first_step, d.steps);
+    for (std::int64_t n = first_step + 1; n <= d.steps; ++n) {
       const double t = c.time.start + static_cast<double>(n) * d.dt;
       const double w0 = core::wall_seconds();
       flow::IterationStats st;
@@ -254,10 +392,23 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       line.add("res", st.relative_residual, "{:.2e}").add("div", st.max_divergence, "{:.2e}");
       line.add("dt_wall", core::wall_seconds() - w0, "{:.3f}");
       log.info("{}", line.str());
+      history_row(n, t, st);
       if (every > 0 && n % every == 0 && n != d.steps) probes.write(solver, n, t, true);
-      if (auto pr = progress.update(n, core::wall_seconds() - wall0)) log.info("{}", *pr);
+      stopped = parallel::max_over_ranks(core::stop_signal());
+      if (stopped || (snap_every > 0 && (n % snap_every == 0 || n == d.steps))) snapshot(n, t);
+      if (stopped) {
+        if (history) history->flush();
+        probes.flush();
+        log.warn("stopped by {} after step {} of {} (t = {:.6g}); continue with --restart {}", core::signal_name(stopped),
+                 n, d.steps, t, series.path(n));
+        const double wall = core::wall_seconds() - wall0;
+        for (const auto& l : timers.report(wall)) log.info("{}", l);
+        return 0;
+      }
+      if (auto pr = progress.update(n - first_step, core::wall_seconds() - wall0)) log.info("{}", *pr);
     }
   }
+  if (history) history->flush();
   {
     core::PhaseTimers::Scope scope(timers, "output");
     const bool steady = c.time.mode == "steady";

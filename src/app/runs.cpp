@@ -8,6 +8,9 @@
 #include <numbers>
 
 #include "freeflight/app/setup.hpp"
+#include "freeflight/app/snapshots.hpp"
+#include "freeflight/core/signals.hpp"
+#include "freeflight/io/snapshot.hpp"
 #include "freeflight/core/error.hpp"
 #include "freeflight/core/logger.hpp"
 #include "freeflight/core/progress.hpp"
@@ -42,7 +45,40 @@ const std::vector<std::string>& timeseries_columns() {
   return columns;
 }
 
-int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, const std::string& out_dir) {
+namespace {
+
+std::vector<double> values(const core::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+/// One snapshot of a run without a fluid: the header and the rigid-body state (and the wrench).
+void write_rigid_snapshot(SnapshotSeries& series, const io::SnapshotInfo& info, const std::string& blocks,
+                          const dynamics::RigidState& s, const dynamics::Wrench& w) {
+  const std::string path = series.path(info.step);
+  {
+    io::SnapshotWriter out(path);
+    out.info(info);
+    out.attribute("/", "blocks", blocks);
+    out.vector("rigid_body", "x_G", values(s.x_G), "m (CM position, global axes)");
+    out.vector("rigid_body", "v_G", values(s.v_G), "m/s (CM velocity, global axes)");
+    out.vector("rigid_body", "e", {s.e[0], s.e[1], s.e[2], s.e[3]}, "1 (unit quaternion body -> global, e0 scalar)");
+    out.vector("rigid_body", "w_B", values(s.w_B), "rad/s (angular velocity, body axes)");
+    out.vector("rigid_body", "F_G", values(w.F_G), "N (aerodynamic force of the last step, global axes)");
+    out.vector("rigid_body", "N_B", values(w.N_B), "N m (aerodynamic torque about the CM of the last step, body axes)");
+    out.commit();
+  }
+  series.add(info.step, info.time, {});
+  core::logger().info("snapshot written: {} (step {}, t = {:.6g} s{})", path, info.step, info.time,
+                      info.phase.empty() ? "" : fmt::format(", t/T = {:.6g}, phase {}", info.cycle, info.phase));
+}
+
+core::Vec3 vec3(const std::vector<double>& v, const std::string& what) {
+  if (v.size() != 3) throw core::IoError(fmt::format("snapshot: {} has {} values, not 3", what, v.size()));
+  return core::Vec3(v[0], v[1], v[2]);
+}
+
+}  // namespace
+
+int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, const std::string& out_dir,
+                      const std::vector<grid::Block>& blocks, const std::string& restart) {
   auto& log = core::logger();
   const bool root = parallel::world_rank() == 0;
   const bool flier = c.case_.type == "flier";
@@ -57,15 +93,43 @@ int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, con
   }
   dynamics::RigidState state = make_initial_state(c, body);
   const double dt = d.dt, t0 = c.time.start;
+  std::vector<std::string> names;
+  std::vector<std::array<int, 3>> dims;
+  for (const auto& b : blocks) names.push_back(b.name()), dims.push_back({b.dims().ni, b.dims().nj, b.dims().nk});
+  const std::string blocks_text = block_list(names, dims);
+  std::int64_t first_step = 0;
+  std::string earlier;
+  if (!restart.empty()) {
+    const io::SnapshotReader r(restart);
+    check_restart(r, c, d, blocks_text);
+    state.x_G = vec3(r.vector("rigid_body", "x_G"), "x_G");
+    state.v_G = vec3(r.vector("rigid_body", "v_G"), "v_G");
+    state.w_B = vec3(r.vector("rigid_body", "w_B"), "w_B");
+    const auto e = r.vector("rigid_body", "e");
+    if (e.size() != 4) throw core::IoError(fmt::format("--restart {}: the quaternion has {} values", restart, e.size()));
+    state.e = dynamics::Quat(e[0], e[1], e[2], e[3]);
+    first_step = r.info().step;
+    earlier = (std::filesystem::path(restart).parent_path().parent_path() / "timeseries.csv").string();
+    log.info("restart from {}: step {}, t = {:.9g} s{}", restart, first_step, r.info().time,
+             flier ? fmt::format(", t/T = {:.6g}, phase {}", r.info().cycle, r.info().phase) : "");
+  }
 
   std::unique_ptr<io::CsvWriter> csv;
   if (root) {
-    csv = std::make_unique<io::CsvWriter>(
-        path_in(out_dir, "timeseries.csv"), timeseries_columns(),
+    const std::string units =
         "freeflight timeseries, SI units: t [s]; X,Y,Z [m] and Vx,Vy,Vz [m/s] of the flier CM, global axes; "
         "e0..e3 unit quaternion body->global; Wx,Wy,Wz [rad/s] body axes; pitch/roll/yaw [deg]; Fx,Fy,Fz [N] "
-        "aerodynamic force, global axes; Nx,Ny,Nz [N m] aerodynamic torque about the CM, body axes");
+        "aerodynamic force, global axes; Nx,Ny,Nz [N m] aerodynamic torque about the CM, body axes";
+    if (restart.empty()) {
+      csv = std::make_unique<io::CsvWriter>(path_in(out_dir, "timeseries.csv"), timeseries_columns(), units);
+    } else {
+      csv = std::make_unique<io::CsvWriter>(path_in(out_dir, "timeseries.csv"), timeseries_columns(), units, first_step,
+                                            earlier);
+    }
   }
+  SnapshotSeries series(out_dir, c.output.snapshots.keep);
+  const std::int64_t snap_steps = c.output.snapshots.every_steps, snap_cycles = c.output.snapshots.every_cycles;
+  const std::int64_t per_cycle = flier ? std::llround(d.period / dt) : 0;
   auto write_row = [&](std::int64_t step, double t) {
     if (!csv) return;
     const core::Attitude att = core::attitude_from_matrix(core::rotation_matrix(state.e));
@@ -79,11 +143,11 @@ int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, con
   log.info("run: rigid body without a fluid (aerodynamics: {}), {} steps of dt = {:.6g} s, {} RK4 sub-steps",
            c.dynamics->aerodynamics, d.steps, dt, substeps);
   core::PhaseTimers timers;
-  core::Progress progress(d.steps, c.output.progress_interval_s);
+  core::Progress progress(std::max<std::int64_t>(d.steps - first_step, 1), c.output.progress_interval_s);
   const double wall0 = core::wall_seconds();
-  write_row(0, t0);
+  if (first_step == 0) write_row(0, t0);
   int last_phase = -1;
-  for (std::int64_t n = 1; n <= d.steps; ++n) {
+  for (std::int64_t n = first_step + 1; n <= d.steps; ++n) {
     const double t_start = t0 + static_cast<double>(n - 1) * dt;
     const int phase = flier ? phase_at(c, t_start, d.period) : -1;
     if (flier && phase != last_phase) {
@@ -112,7 +176,25 @@ int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, con
       line.add("dt_wall", core::wall_seconds() - step_wall0, "{:.2e}");
       log.debug("{}", line.str());
     }
-    if (auto p = progress.update(n, core::wall_seconds() - wall0)) log.info("{}", *p);
+    const int stopped = parallel::max_over_ranks(core::stop_signal());
+    const bool at_cycle = flier && snap_cycles > 0 && per_cycle > 0 && n % (per_cycle * snap_cycles) == 0;
+    const bool at_step = snap_steps > 0 && n % snap_steps == 0;
+    const bool last = n == d.steps && (snap_steps > 0 || snap_cycles > 0);
+    if (stopped || at_cycle || at_step || last) {
+      core::PhaseTimers::Scope scope(timers, "snapshots");
+      if (csv) csv->flush();
+      const int ph = flier ? phase_at(c, t - 0.5 * dt, d.period) : -1;
+      write_rigid_snapshot(series,
+                           snapshot_info(c, n, t, dt, flier ? t / d.period : 0.0, flier ? c.phases[ph].name : "", 0),
+                           blocks_text, state, wrench);
+    }
+    if (stopped) {
+      if (csv) csv->flush();
+      log.warn("stopped by {} after step {} of {} (t = {:.6g} s); continue with --restart {}",
+               core::signal_name(stopped), n, d.steps, t, series.path(n));
+      return 0;
+    }
+    if (auto p = progress.update(n - first_step, core::wall_seconds() - wall0)) log.info("{}", *p);
   }
   if (csv) csv->flush();
   const double wall = core::wall_seconds() - wall0;

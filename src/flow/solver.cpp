@@ -198,7 +198,6 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
     m_at[c].assign(N, 0.0);
   }
   m_S0 = m_S;
-  m_wall_acceleration = params.wall_acceleration;
   m_iblank.assign(N, kField);
   const auto reference = m_coupling.decomposed ? m_coupling.pressure_reference : pressure_reference(n, faces);
   if (reference) m_pressure_reference = m_block.index((*reference)[0], (*reference)[1], (*reference)[2]);
@@ -311,9 +310,16 @@ void BlockSolver::apply_bcs(double t) {
           case BcType::kWall: {
             // No slip on a wall moving with the block (plus the face's own velocity).
             m_q[1][nb0] = vel.x() + m_xt[0][nb0], m_q[2][nb0] = vel.y() + m_xt[1][nb0], m_q[3][nb0] = vel.z() + m_xt[2][nb0];
+            if (m_p.wall_pressure == WallPressure::kExtrapolate) {
+              // Linear extrapolation from the interior along the grid line (d2p/ds2 = 0): the pressure
+              // gradient at the wall is whatever the interior momentum balance gives (acceleration and
+              // viscous terms included), so p has no kink at the wall for the dissipation to see.
+              m_q[0][nb0] = 2.0 * m_q[0][nb1] - m_q[0][nb2];
+              break;
+            }
             // dp/ds = -a_wall . s along the grid line leaving the wall (0 on a fixed wall), second order.
             double G = 0.0, ds = 0.0;
-            if (m_moving && m_wall_acceleration) {
+            if (m_moving && m_p.wall_pressure == WallPressure::kAcceleration) {
               const Vec3 s_vec(m_block.x()[nb1] - m_block.x()[nb0], m_block.y()[nb1] - m_block.y()[nb0],
                                m_block.z()[nb1] - m_block.z()[nb0]);
               ds = s_vec.norm();
@@ -351,7 +357,8 @@ void BlockSolver::apply_bcs(double t) {
         for (int m = 1; m <= g; ++m) {
           const std::size_t gh = at(d, edge - m * inward, a, b), in = at(d, edge + m * inward, a, b);
           const bool dirichlet_u = bc.type == BcType::kWall || bc.type == BcType::kInlet;
-          const bool dirichlet_p = bc.type == BcType::kFarfield || bc.type == BcType::kOutlet;
+          const bool dirichlet_p = bc.type == BcType::kFarfield || bc.type == BcType::kOutlet ||
+                                   (bc.type == BcType::kWall && m_p.wall_pressure == WallPressure::kExtrapolate);
           for (int c = 1; c < 4; ++c) m_q[c][gh] = dirichlet_u ? 2.0 * m_q[c][nb0] - m_q[c][in] : m_q[c][nb0];
           m_q[0][gh] = dirichlet_p ? 2.0 * m_q[0][nb0] - m_q[0][in] : m_q[0][in];
         }
@@ -551,7 +558,7 @@ IterationStats BlockSolver::iterate() {
 }
 
 IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, int every,
-                                         const std::function<void(const IterationStats&)>& monitor) {
+                                         const std::function<bool(const IterationStats&)>& monitor) {
   m_dt = 0.0;
   IterationStats st;
   double first = 0.0;
@@ -568,7 +575,7 @@ IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, i
       check_finite(it);
       throw core::DivergedError(fmt::format("block '{}': the residual is not finite at iteration {}", m_block.name(), it));
     }
-    if (monitor && every > 0 && (it % every == 0 || s.converged)) monitor(s);
+    if (monitor && every > 0 && (it % every == 0 || s.converged) && !monitor(s)) break;
     if (s.converged) break;
   }
   return st;
@@ -599,6 +606,66 @@ IterationStats BlockSolver::step(double dt, double t_new) {
   m_qn = m_q;
   m_levels = std::min(m_levels + 1, 2);
   return st;
+}
+
+std::vector<double> BlockSolver::real_values(int level, int c) const {
+  const auto& a = level == 0 ? m_q[c] : m_qnm1[c];
+  const grid::Dims n = m_block.dims();
+  std::vector<double> out;
+  out.reserve(static_cast<std::size_t>(n.points()));
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) out.push_back(a[m_block.index(i, j, k)]);
+  return out;
+}
+
+void BlockSolver::restore(const std::array<std::vector<double>, 4>& current,
+                          const std::array<std::vector<double>, 4>& previous, int levels, double t) {
+  const grid::Dims n = m_block.dims();
+  for (int c = 0; c < 4; ++c) {
+    if (current[c].size() != static_cast<std::size_t>(n.points()) || previous[c].size() != current[c].size()) {
+      throw core::InputError(fmt::format("block '{}': a stored state of {} points for a block of {}", m_block.name(),
+                                         current[c].size(), n.points()));
+    }
+    std::size_t m = 0;
+    for (int k = 0; k < n.nk; ++k)
+      for (int j = 0; j < n.nj; ++j)
+        for (int i = 0; i < n.ni; ++i, ++m) {
+          const std::size_t p = m_block.index(i, j, k);
+          m_q[c][p] = current[c][m];
+          m_qnm1[c][p] = previous[c][m];
+        }
+  }
+  m_t = t;
+  m_levels = std::clamp(levels, 1, 2);
+  exchange_q();
+  apply_bcs(t);
+  m_qn = m_q;
+}
+
+std::array<std::vector<double>, 3> BlockSolver::vorticity() const {
+  const grid::Dims n = m_block.dims();
+  std::array<std::vector<double>, 3> w;
+  for (auto& a : w) a.reserve(static_cast<std::size_t>(n.points()));
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) {
+        const std::size_t p = m_block.index(i, j, k);
+        double g[3][3] = {};  // g[a][b] = d u_a / d x_b
+        for (int d = 0; d < 3; ++d) {
+          const int* s = kStep[d];
+          const std::size_t lo = m_block.index(i - s[0], j - s[1], k - s[2]), hi = m_block.index(i + s[0], j + s[1], k + s[2]);
+          for (int a = 0; a < 3; ++a) {
+            const double dxi = 0.5 * (m_q[a + 1][hi] - m_q[a + 1][lo]);
+            for (int b = 0; b < 3; ++b) g[a][b] += m_S[d][b][p] * dxi;
+          }
+        }
+        const double inv = m_vol[p] > 0 ? 1.0 / m_vol[p] : 0.0;
+        w[0].push_back((g[2][1] - g[1][2]) * inv);
+        w[1].push_back((g[0][2] - g[2][0]) * inv);
+        w[2].push_back((g[1][0] - g[0][1]) * inv);
+      }
+  return w;
 }
 
 void BlockSolver::check_finite(std::int64_t step) const {

@@ -4,9 +4,13 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <optional>
 
 #include "freeflight/core/error.hpp"
+#include "freeflight/core/files.hpp"
 
 namespace freeflight::io {
 
@@ -21,6 +25,46 @@ CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns, 
   if (!m_file) throw core::IoError(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));
   const std::string head = fmt::format("# {}\n{}\n", units_comment, fmt::join(columns, ","));
   if (std::fputs(head.c_str(), m_file) < 0) throw core::IoError(fmt::format("cannot write '{}'", path));
+}
+
+namespace {
+
+/// The data rows of a CSV file written by CsvWriter with these columns whose first field is at most
+/// `last_step`; nothing when the file is missing or its header differs.
+std::optional<std::string> rows_up_to(const std::string& path, const std::string& header, long long last_step) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  std::string line, kept;
+  bool seen_header = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!seen_header) {
+      if (line != header) return std::nullopt;
+      seen_header = true;
+      continue;
+    }
+    const auto comma = line.find(',');
+    char* end = nullptr;
+    const std::string first = line.substr(0, comma);
+    const double step = std::strtod(first.c_str(), &end);
+    if (end == first.c_str() || step > static_cast<double>(last_step)) continue;
+    kept += line + '\n';
+  }
+  if (!seen_header) return std::nullopt;
+  return kept;
+}
+
+}  // namespace
+
+CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns, const std::string& units_comment,
+                     long long last_step, const std::string& earlier)
+    : m_path(path), m_columns(columns.size()) {
+  const std::string header = fmt::format("{}", fmt::join(columns, ","));
+  auto kept = rows_up_to(path, header, last_step);
+  if (!kept && !earlier.empty()) kept = rows_up_to(earlier, header, last_step);
+  core::write_file_atomically(path, fmt::format("# {}\n{}\n{}", units_comment, header, kept.value_or("")));
+  m_file = std::fopen(path.c_str(), "a");
+  if (!m_file) throw core::IoError(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));
 }
 
 CsvWriter::~CsvWriter() {

@@ -14,6 +14,12 @@ Decomposition decompose(const std::array<int, 3>& global, const std::array<bool,
   Decomposition d;
   const int size = world_size(), rank = world_rank();
   int dims[3] = {splittable[0] ? 0 : 1, splittable[1] ? 0 : 1, splittable[2] ? 0 : 1};
+  if (size > 1 && !splittable[0] && !splittable[1] && !splittable[2]) {
+    throw core::InputError(fmt::format("the block of {} x {} x {} points is periodic in every direction, and this "
+                                       "version splits blocks over ranks only along non-periodic directions: run it on "
+                                       "one rank",
+                                       global[0], global[1], global[2]));
+  }
   if (size > 1) MPI_Dims_create(size, 3, dims);
   for (int a = 0; a < 3; ++a) {
     if (dims[a] > 1 && global[a] / dims[a] < min_points) {

@@ -58,6 +58,10 @@ int max_over_ranks(int value) {
   return out;
 }
 
+void barrier() {
+  if (mpi_active() && world_size() > 1) MPI_Barrier(MPI_COMM_WORLD);
+}
+
 void abort_all(int code) {
   if (mpi_active()) MPI_Abort(MPI_COMM_WORLD, code);
   std::exit(code);

@@ -14,6 +14,6 @@ namespace freeflight::app {
 /// core::InputError for what this version cannot do (several blocks, overset or axis faces) and
 /// core::DivergedError when the solution diverges.
 int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::vector<grid::Block>& blocks,
-             const std::string& out_dir);
+             const std::string& out_dir, const std::string& restart = "");
 
 }  // namespace freeflight::app

@@ -86,9 +86,10 @@ struct FlowConfig {
   double divergence_tolerance = 1.0e-4;
   double muscl_kappa = 1.0 / 3.0;
   std::string limiter = "none";
-  std::string wall_pressure = "acceleration";
+  std::string wall_pressure = "extrapolate";
   std::int64_t steady_max_iterations = 20000;
   double steady_tolerance = 1.0e-8;
+  std::string initial_condition = "uniform";
   Vec3 initial_velocity{0.0, 0.0, 0.0};
   double initial_pressure = 0.0;
 
@@ -106,12 +107,18 @@ struct FlowConfig {
     v("muscl_kappa", muscl_kappa, "", Rule::range(-1.0, 1.0),
       "MUSCL parameter kappa of the convective reconstruction (1/3: third-order upwind-biased).");
     v("limiter", limiter, "", Rule::one_of({"none", "minmod", "van_albada"}), "Slope limiter of MUSCL.");
-    v("wall_pressure", wall_pressure, "", Rule::one_of({"acceleration", "zero_gradient"}),
-      "Wall pressure condition: dp/dn = -a_wall . n (`acceleration`) or dp/dn = 0.");
+    v("wall_pressure", wall_pressure, "", Rule::one_of({"extrapolate", "acceleration", "zero_gradient"}),
+      "Wall pressure: `extrapolate` = linear extrapolation from the interior along the grid line leaving the "
+      "wall (d2p/ds2 = 0; the gradient then follows the interior momentum balance, viscous and acceleration "
+      "terms included), `acceleration` = dp/dn = -a_wall . n (the paper), `zero_gradient` = dp/dn = 0. "
+      "docs/method.md: extrapolate makes steady results independent of beta.");
     v("steady_max_iterations", steady_max_iterations, "", Rule::at_least(1),
       "Steady mode: most pseudo-time iterations.");
     v("steady_tolerance", steady_tolerance, "", Rule::positive(),
       "Steady mode: stop when the residual L2 norm, relative to its first value, is below this.");
+    v("initial_condition", initial_condition, "", Rule::one_of({"uniform", "taylor_green"}),
+      "`uniform`: initial_velocity and initial_pressure everywhere; `taylor_green`: the 2-D Taylor-Green vortex "
+      "u = sin x cos y, v = -cos x sin y, p = (cos 2x + cos 2y)/4 (the periodic box [0, 2 pi]^2).");
     v("initial_velocity", initial_velocity, "u_ref", Rule::any(), "Initial velocity everywhere (global axes).");
     v("initial_pressure", initial_pressure, "rho u_ref^2", Rule::any(), "Initial pressure everywhere.");
   }

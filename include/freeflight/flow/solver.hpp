@@ -32,6 +32,10 @@ struct FaceBc {
   double angular_frequency = 0.0; ///< > 0: velocity * cos(omega t)
 };
 
+/// The wall pressure condition: linear extrapolation from the interior along the grid line leaving the
+/// wall (d2p/ds2 = 0; the default), dp/ds = -a_wall . s (the paper's), or dp/ds = 0.
+enum class WallPressure { kExtrapolate, kAcceleration, kZeroGradient };
+
 /// Numerical parameters.
 struct FlowParams {
   double beta = 10.0;
@@ -42,7 +46,7 @@ struct FlowParams {
   int max_subiterations = 50;
   double residual_drop = 1e-3;
   double divergence_tolerance = 1e-4;
-  bool wall_acceleration = true;  ///< moving walls: dp/dn = -a_wall . n (false: dp/dn = 0)
+  WallPressure wall_pressure = WallPressure::kExtrapolate;
 };
 
 /// Point classes of the overset method (design.md): solved, blanked out, or set from a donor.
@@ -109,8 +113,9 @@ class BlockSolver {
 
   /// Pseudo-time iterations on the steady equations until the residual L2 has fallen by `tolerance`
   /// relative to the first iteration, or `max_iterations`. Calls `monitor` every `every` iterations.
+  /// `monitor` returns false to stop early (a stop signal); it must answer alike on every rank.
   IterationStats solve_steady(int max_iterations, double tolerance, int every = 0,
-                              const std::function<void(const IterationStats&)>& monitor = {});
+                              const std::function<bool(const IterationStats&)>& monitor = {});
 
   /// One physical step to t_new = t + dt: sub-iterations until the residual has dropped by
   /// residual_drop and max |div u| < divergence_tolerance, or max_subiterations.
@@ -120,6 +125,20 @@ class BlockSolver {
   State q(int i, int j, int k) const;
   const grid::Block& block() const { return m_block; }
   std::vector<std::int8_t>& iblank() { return m_iblank; }
+  const std::vector<std::int8_t>& iblank() const { return m_iblank; }
+  /// Component c (p, u, v, w) of the current (level 0) or previous (level 1) time level at the real
+  /// points, i fastest: what a snapshot stores.
+  std::vector<double> real_values(int level, int c) const;
+  /// Previous time levels held (1: the next step is BDF1, 2: BDF2) and the time of the current level.
+  int time_levels() const { return m_levels; }
+  double time() const { return m_t; }
+  /// Restores a stored state: `current` and `previous` as real_values() gives them (p, u, v, w), the
+  /// time levels and the time; then fills the ghosts (exchange, boundary conditions) as a step does.
+  void restore(const std::array<std::vector<double>, 4>& current, const std::array<std::vector<double>, 4>& previous,
+               int levels, double t);
+  /// Vorticity (x, y, z) at the real points, i fastest: central differences through the metrics
+  /// (the ghosts' reflected values at boundaries).
+  std::array<std::vector<double>, 3> vorticity() const;
   /// Throws core::DivergedError naming the worst point when the state is not finite.
   void check_finite(std::int64_t step) const;
 
@@ -149,7 +168,6 @@ class BlockSolver {
   std::array<std::array<std::vector<double>, 3>, 3> m_S0;   ///< area vectors at construction
   std::array<std::vector<double>, 3> m_xt, m_at;            ///< grid velocity and acceleration
   bool m_moving = false;
-  bool m_wall_acceleration = true;  ///< dp/dn = -a.n at moving walls (FlowParams::wall_pressure)
   void fill_ghost_band(std::vector<double>& a) const;
   void update_face_area_vectors();  ///< m_face_S from the node area vectors
   void exchange_q();

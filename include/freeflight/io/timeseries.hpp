@@ -14,6 +14,12 @@ class CsvWriter {
   /// Creates (truncates) `path`, writes "# " + `units_comment` and the header of `columns`.
   /// Throws core::IoError when the file cannot be written.
   CsvWriter(const std::string& path, std::vector<std::string> columns, const std::string& units_comment);
+  /// A restarted run's file: keeps the rows of `path` whose first column (the step) is at most
+  /// `last_step` and appends after them, so the series has no duplicate or missing step. When `path`
+  /// does not exist or has other columns, the kept rows come from `earlier` (the file of the run that
+  /// wrote the snapshot, "" for none) the same way; otherwise the file starts empty.
+  CsvWriter(const std::string& path, std::vector<std::string> columns, const std::string& units_comment,
+            long long last_step, const std::string& earlier);
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;

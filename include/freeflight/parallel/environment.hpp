@@ -25,6 +25,9 @@ std::string broadcast_from_root(const std::string& text);
 /// The largest of every rank's `value`: lets all ranks agree on an error code.
 int max_over_ranks(int value);
 
+/// Waits for every rank.
+void barrier();
+
 /// Ends every rank at once with `code` (for errors only some ranks see).
 [[noreturn]] void abort_all(int code);
 

@@ -1,0 +1,43 @@
+// A run's snapshots (docs/snapshots.md): OUTPUT/snapshots/snapshot_STEP.h5, each with an XDMF file
+// beside it, the time series OUTPUT/snapshots.xmf over the kept ones, the last `keep` kept; and the
+// checks a restart makes of a snapshot against the case it continues.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "freeflight/config/case_config.hpp"
+#include "freeflight/config/derived.hpp"
+#include "freeflight/io/snapshot.hpp"
+
+namespace freeflight::app {
+
+class SnapshotSeries {
+ public:
+  SnapshotSeries(std::string out_dir, std::int64_t keep);
+  /// Where the snapshot of `step` goes.
+  std::string path(std::int64_t step) const;
+  /// After a snapshot is committed (every rank calls, rank 0 writes): its XDMF, the index, the series,
+  /// and the removal of the oldest beyond `keep`.
+  void add(std::int64_t step, double time, const std::vector<io::XdmfBlock>& blocks);
+
+ private:
+  std::string m_dir, m_out;
+  std::int64_t m_keep;
+};
+
+/// The header of a snapshot written by this run.
+io::SnapshotInfo snapshot_info(const config::CaseConfig& c, std::int64_t step, double time, double dt, double cycle,
+                               const std::string& phase, int time_levels);
+
+/// "NAME ni nj nk; ..." of the grid: what a restart must find unchanged.
+std::string block_list(const std::vector<std::string>& names, const std::vector<std::array<int, 3>>& dims);
+
+/// The checks every restart makes (exit 2 with a message when the case cannot continue the snapshot):
+/// the same case type, time mode and time step, the same block list, and a run end after the snapshot.
+void check_restart(const io::SnapshotReader& r, const config::CaseConfig& c, const config::Derived& d,
+                   const std::string& blocks);
+
+}  // namespace freeflight::app

@@ -1,0 +1,136 @@
+#include "freeflight/app/snapshots.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "freeflight/app/cli.hpp"
+#include "freeflight/config/loader.hpp"
+#include "freeflight/core/error.hpp"
+#include "freeflight/core/files.hpp"
+#include "freeflight/core/logger.hpp"
+#include "freeflight/parallel/environment.hpp"
+
+namespace freeflight::app {
+namespace fs = std::filesystem;
+
+SnapshotSeries::SnapshotSeries(std::string out_dir, std::int64_t keep)
+    : m_dir((fs::path(out_dir) / "snapshots").string()), m_out(std::move(out_dir)), m_keep(keep) {}
+
+std::string SnapshotSeries::path(std::int64_t step) const {
+  if (parallel::world_rank() == 0) core::ensure_directory(m_dir);
+  parallel::barrier();
+  return (fs::path(m_dir) / fmt::format("snapshot_{:08}.h5", step)).string();
+}
+
+void SnapshotSeries::add(std::int64_t step, double time, const std::vector<io::XdmfBlock>& blocks) {
+  if (parallel::world_rank() != 0) return;
+  const std::string h5 = fmt::format("snapshot_{:08}.h5", step);
+  core::write_file_atomically((fs::path(m_dir) / fmt::format("snapshot_{:08}.xmf", step)).string(),
+                              io::xdmf_snapshot(h5, time, blocks));
+  // The index: step, time and file of every snapshot of this folder, in step order. Entries after this
+  // step are from a run this one restarted before; they are dropped (their files are overwritten or
+  // outdated).
+  const std::string index = (fs::path(m_dir) / "index.csv").string();
+  std::vector<std::pair<std::int64_t, double>> entries;
+  {
+    std::ifstream in(index);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 's') continue;
+      std::stringstream s(line);
+      std::string a, b;
+      std::getline(s, a, ',');
+      std::getline(s, b, ',');
+      try {
+        const std::int64_t n = std::stoll(a);
+        if (n < step) entries.emplace_back(n, std::stod(b));
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  entries.emplace_back(step, time);
+  std::vector<std::pair<std::int64_t, double>> kept;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const auto [n, t] = entries[i];
+    const fs::path file = fs::path(m_dir) / fmt::format("snapshot_{:08}.h5", n);
+    if (i + static_cast<std::size_t>(m_keep) < entries.size()) {
+      std::error_code ec;
+      fs::remove(file, ec);
+      fs::remove(fs::path(file).replace_extension(".xmf"), ec);
+      continue;
+    }
+    if (fs::exists(file)) kept.emplace_back(n, t);
+  }
+  std::string text = "# freeflight snapshots of this folder: step, time (case units), file\nstep,time,file\n";
+  std::vector<std::pair<std::string, double>> series;
+  for (const auto& [n, t] : kept) {
+    text += fmt::format("{},{:.17g},snapshot_{:08}.h5\n", n, t, n);
+    series.emplace_back(fmt::format("snapshots/snapshot_{:08}.h5", n), t);
+  }
+  core::write_file_atomically(index, text);
+  core::write_file_atomically((fs::path(m_out) / "snapshots.xmf").string(), io::xdmf_series(series, blocks));
+}
+
+io::SnapshotInfo snapshot_info(const config::CaseConfig& c, std::int64_t step, double time, double dt, double cycle,
+                               const std::string& phase, int time_levels) {
+  io::SnapshotInfo i;
+  i.code_version = version_text();
+  i.case_name = c.case_.name;
+  i.case_type = c.case_.type;
+  i.case_yaml = config::to_yaml(c);
+  i.step = step;
+  i.time = time;
+  i.dt = dt;
+  i.cycle = cycle;
+  i.phase = phase;
+  i.time_levels = time_levels;
+  i.ranks = parallel::world_size();
+  return i;
+}
+
+std::string block_list(const std::vector<std::string>& names, const std::vector<std::array<int, 3>>& dims) {
+  std::string s;
+  for (std::size_t n = 0; n < names.size(); ++n) {
+    if (n) s += "; ";
+    s += fmt::format("{} {} {} {}", names[n], dims[n][0], dims[n][1], dims[n][2]);
+  }
+  return s;
+}
+
+void check_restart(const io::SnapshotReader& r, const config::CaseConfig& c, const config::Derived& d,
+                   const std::string& blocks) {
+  const io::SnapshotInfo& s = r.info();
+  const std::string where = fmt::format("--restart {}", r.path());
+  if (s.case_type != c.case_.type) {
+    throw core::InputError(fmt::format("{}: the snapshot is of a '{}' case, this case is a '{}' case", where,
+                                       s.case_type, c.case_.type));
+  }
+  const bool steady = c.time.mode == "steady";
+  if (steady != (s.dt == 0.0) && c.case_.type == "flow") {
+    throw core::InputError(fmt::format("{}: the snapshot comes from a {} run and this case is {} (time.mode)", where,
+                                       s.dt == 0.0 ? "steady" : "unsteady", steady ? "steady" : "unsteady"));
+  }
+  if (!steady && std::abs(s.dt - d.dt) > 1e-12 * std::max(std::abs(d.dt), 1e-300)) {
+    throw core::InputError(fmt::format("{}: the snapshot's time step is {:.17g} and this case's is {:.17g}; a restart "
+                                       "cannot change the time step (BDF2 uses two equal steps)",
+                                       where, s.dt, d.dt));
+  }
+  const std::string stored = r.attribute("/", "blocks");
+  if (stored != blocks) {
+    throw core::InputError(fmt::format("{}: the grid differs from the snapshot's (a restart cannot change the block "
+                                       "list or the point counts): the snapshot has [{}], this case [{}]",
+                                       where, stored, blocks));
+  }
+  if (!steady && s.step >= d.steps) {
+    throw core::InputError(fmt::format("{}: the snapshot is at step {} (t = {:.6g}) and this case ends at step {}: "
+                                       "nothing to continue (raise time.end, time.steps or the last phase)",
+                                       where, s.step, s.time, d.steps));
+  }
+}
+
+}  // namespace freeflight::app

@@ -1,0 +1,284 @@
+// Snapshots and restart as a user runs them (issue 6): a run of 2N steps against N steps + restart +
+// N steps (bitwise at 1 and at 2 ranks; a 1-rank snapshot continued on 2 ranks within the
+// sub-iteration tolerance), damaged and foreign files refused with exit 4, a run stopped by SIGTERM
+// and continued, a tethered snapshot starting free flight, and what a restart must refuse (exit 2).
+// Snapshots are compared with h5diff (hdf5-tools): exit 0 when the datasets are equal.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& cmd, std::string& out) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return -1;
+  std::array<char, 4096> b{};
+  while (std::fgets(b.data(), b.size(), p)) out += b.data();
+  const int s = pclose(p);
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+int run(const std::string& cmd) {
+  std::string out;
+  return run(cmd, out);
+}
+
+std::string bin() { return FREEFLIGHT_BINARY; }
+std::string mpi(int n) { return std::string(FREEFLIGHT_MPIEXEC) + " -n " + std::to_string(n) + " " + bin(); }
+std::string case_file(const std::string& name) { return std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/" + name; }
+
+fs::path tmp(const std::string& name) {
+  const fs::path p = fs::path(FREEFLIGHT_TEST_TMP) / "snapshots" / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+std::string snap(const fs::path& out, long step) {
+  char name[64];
+  std::snprintf(name, sizeof name, "snapshot_%08ld.h5", step);
+  return (out / "snapshots" / name).string();
+}
+
+/// h5diff of one object of two files, with an optional absolute tolerance; 0 when equal.
+int h5diff(const std::string& a, const std::string& b, const std::string& object, const std::string& delta = "") {
+  std::string out;
+  const std::string cmd = "h5diff " + (delta.empty() ? std::string("-r") : "-d " + delta) + " " + a + " " + b + " " + object;
+  const int code = run(cmd, out);
+  if (code != 0) std::printf("%s\n%s\n", cmd.c_str(), out.substr(0, 2000).c_str());
+  return code;
+}
+
+/// The first column of a CSV written by freeflight (steps), '#' and header lines skipped.
+std::vector<long> steps_of(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::vector<long> steps;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    steps.push_back(std::stol(line.substr(0, line.find(','))));
+  }
+  return steps;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST(Snapshots, RestartIsBitwiseIdenticalOnOneRank) {
+  // Taylor-Green (BDF2, so the restart needs both time levels): 20 steps, against 10 + restart + 10.
+  const fs::path a = tmp("tg_full"), b = tmp("tg_split");
+  const std::string c = case_file("validation/taylor_green.yaml") + " -q --set output.snapshots.every_steps=10";
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=20 --output " + a.string(), log), 0) << log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=10 --output " + b.string(), log), 0) << log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=20 --output " + b.string() + " --restart " + snap(b, 10), log), 0)
+      << log;
+  EXPECT_EQ(h5diff(snap(a, 20), snap(b, 20), "/blocks"), 0);
+  // The history continues in the same file: every step 0..20 once, the same numbers.
+  std::vector<long> expected;
+  for (long n = 0; n <= 20; ++n) expected.push_back(n);
+  EXPECT_EQ(steps_of(b / "flow_history.csv"), expected);
+  EXPECT_EQ(slurp(a / "flow_history.csv"), slurp(b / "flow_history.csv"));
+  // Both snapshots are kept (keep = 3), each with its XDMF file, and the series lists them.
+  EXPECT_TRUE(fs::exists(fs::path(snap(b, 10)).replace_extension(".xmf")));
+  const std::string series = slurp(b / "snapshots.xmf");
+  EXPECT_NE(series.find("snapshot_00000010.h5"), std::string::npos);
+  EXPECT_NE(series.find("snapshot_00000020.h5"), std::string::npos);
+  EXPECT_NE(series.find("vorticity"), std::string::npos);
+}
+
+TEST(Snapshots, RestartIsBitwiseIdenticalOnTwoRanksAndAgreesFromOneRank) {
+  // Stokes' plate, split over 2 ranks along y.
+  const fs::path a = tmp("stokes_full2"), b = tmp("stokes_split2"), c1 = tmp("stokes_1rank"), d = tmp("stokes_1to2"),
+                 ref = tmp("stokes_full1");
+  const std::string c = case_file("validation/stokes_plate.yaml") + " -q --set output.snapshots.every_steps=10";
+  std::string log;
+  ASSERT_EQ(run(mpi(2) + " " + c + " --set time.steps=20 --output " + a.string(), log), 0) << log;
+  ASSERT_EQ(run(mpi(2) + " " + c + " --set time.steps=10 --output " + b.string(), log), 0) << log;
+  ASSERT_EQ(run(mpi(2) + " " + c + " --set time.steps=20 --output " + b.string() + " --restart " + snap(b, 10), log), 0)
+      << log;
+  EXPECT_EQ(h5diff(snap(a, 20), snap(b, 20), "/blocks"), 0);
+  EXPECT_EQ(steps_of(b / "probes.csv").size(), steps_of(a / "probes.csv").size());
+  // A 1-rank snapshot continued on 2 ranks, against a 1-rank run of 20 steps: the partitions differ
+  // only by the lagged interface values of LU-SGS, i.e. within the sub-iteration tolerance
+  // (residual_drop 1e-5, divergence 1e-6; measured 4e-7 in u, 3e-6 in v, 2e-5 in p).
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=20 --output " + ref.string(), log), 0) << log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=10 --output " + c1.string(), log), 0) << log;
+  ASSERT_EQ(run(mpi(2) + " " + c + " --set time.steps=20 --output " + d.string() + " --restart " + snap(c1, 10), log), 0)
+      << log;
+  EXPECT_NE(slurp(d / "freeflight.log").find("written by"), std::string::npos);
+  for (const char* v : {"u", "v", "w"}) EXPECT_EQ(h5diff(snap(ref, 20), snap(d, 20), std::string("/blocks/plate/") + v, "1e-5"), 0) << v;
+  EXPECT_EQ(h5diff(snap(ref, 20), snap(d, 20), "/blocks/plate/p", "1e-4"), 0);
+}
+
+TEST(Snapshots, DamagedForeignAndEmptyFilesAreRefusedWithExit4) {
+  const fs::path out = tmp("damaged");
+  const std::string c = case_file("validation/taylor_green.yaml") + " -q --set output.snapshots.every_steps=2";
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=2 --output " + out.string(), log), 0) << log;
+  const std::string good = slurp(snap(out, 2));
+  ASSERT_GT(good.size(), 10000u);
+  std::vector<std::pair<std::string, std::string>> bad;  // file, what the message must say
+  auto write = [&](const std::string& name, const std::string& bytes) {
+    const fs::path p = out / name;
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p.string();
+  };
+  for (double f : {0.02, 0.3, 0.6, 0.95}) {
+    const std::size_t n = static_cast<std::size_t>(f * static_cast<double>(good.size()));
+    bad.emplace_back(write("truncated_" + std::to_string(n) + ".h5", good.substr(0, n)), "");
+  }
+  bad.emplace_back(write("truncated_last_byte.h5", good.substr(0, good.size() - 1)), "");
+  // A flipped byte: in the data (the x coordinate pi = 2 pi * 16/32 of the box, found by its bytes),
+  // in the metadata (the resolved case text of the header, a dataset's name), in the superblock. (The
+  // file also has a few zero-filled gaps left by parallel HDF5's chunk allocation; no data lives there,
+  // so a flip in them changes nothing and is not looked for.)
+  double pi = 3.141592653589793;
+  const std::string pi_bytes(reinterpret_cast<const char*>(&pi), sizeof pi);
+  const std::vector<std::pair<std::string, std::size_t>> flips{
+      {"data", good.find(pi_bytes) + 3},
+      {"header_text", good.find("initial_condition: taylor_green") + 5},
+      {"dataset_name", good.find("vorticity_z") + 2},
+      {"superblock", 9}};
+  for (const auto& [what, at] : flips) {
+    ASSERT_LT(at, good.size()) << what << " not found in the snapshot";
+    std::string flipped = good;
+    flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
+    bad.emplace_back(write("flipped_" + what + ".h5", flipped), "");
+  }
+  bad.emplace_back(write("empty.h5", ""), "empty");
+  bad.emplace_back(write("text.h5", "step,t\n1,2\n"), "not an HDF5 file");
+  // An HDF5 file from elsewhere: freeflight's grid file (another format) and one made by h5import.
+  ASSERT_EQ(run(bin() + " grid " + case_file("validation/taylor_green.yaml") + " -q --output " + (out / "grid").string(), log), 0)
+      << log;
+  bad.emplace_back((out / "grid" / "grid.h5").string(), "not a freeflight snapshot");
+  write("numbers.txt", "1 2 3 4\n");
+  write("numbers.conf", "PATH numbers\nINPUT-CLASS TEXTIN\nRANK 1\nDIMENSION-SIZES 4\n");
+  if (run("h5import " + (out / "numbers.txt").string() + " -c " + (out / "numbers.conf").string() + " -o " +
+          (out / "foreign.h5").string()) == 0) {
+    bad.emplace_back((out / "foreign.h5").string(), "not a freeflight snapshot");
+  }
+  for (const auto& [file, says] : bad) {
+    std::string msg;
+    const int code = run(bin() + " " + c + " --set time.steps=4 --output " + (out / "continued").string() +
+                             " --restart " + file,
+                         msg);
+    EXPECT_EQ(code, 4) << file << "\n" << msg;
+    EXPECT_NE(msg.find(file), std::string::npos) << msg;
+    if (!says.empty()) {
+      EXPECT_NE(msg.find(says), std::string::npos) << msg;
+    }
+    EXPECT_EQ(msg.find("terminate"), std::string::npos) << msg;
+  }
+  // The good snapshot is untouched and still continues.
+  EXPECT_EQ(slurp(snap(out, 2)), good);
+  EXPECT_EQ(run(bin() + " " + c + " --set time.steps=4 --output " + (out / "continued").string() + " --restart " +
+                    snap(out, 2)),
+            0);
+}
+
+TEST(Snapshots, WhatARestartCannotChangeIsRefusedWithExit2) {
+  const fs::path out = tmp("refused");
+  const std::string c = case_file("validation/taylor_green.yaml") + " -q --set output.snapshots.every_steps=2";
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=2 --output " + out.string(), log), 0) << log;
+  const std::string s = " --restart " + snap(out, 2) + " --output " + (out / "again").string();
+  struct Case {
+    std::string args, says;
+  };
+  for (const Case& k : {Case{"--set time.steps=4 --set 'grid.blocks[0].dims=[17,17,3]'", "grid differs"},
+                        Case{"--set time.steps=4 --set time.dt=0.02", "time step"},
+                        Case{"--set time.steps=2", "nothing to continue"}}) {
+    std::string msg;
+    EXPECT_EQ(run(bin() + " " + c + " " + k.args + s, msg), 2) << k.args << "\n" << msg;
+    EXPECT_NE(msg.find(k.says), std::string::npos) << msg;
+  }
+  std::string msg;
+  EXPECT_EQ(run(bin() + " " + case_file("verification/free_fall.yaml") + " -q" + s, msg), 2) << msg;
+  EXPECT_NE(msg.find("'flow' case"), std::string::npos) << msg;
+}
+
+TEST(Snapshots, SigtermWritesASnapshotFromWhichTheRunEndsTheSame) {
+  // 300 Stokes steps take a few seconds; the signal comes after 1 s.
+  const fs::path full = tmp("sig_full"), cut = tmp("sig_cut");
+  const std::string c = case_file("validation/stokes_plate.yaml") +
+                        " -q --set time.steps=300 --set output.snapshots.every_steps=300 --set output.sample_every_steps=0";
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + c + " --output " + full.string(), log), 0) << log;
+  const std::string cmd = "sh -c '" + bin() + " " + c + " --output " + cut.string() +
+                          " & pid=$!; sleep 1; kill -TERM $pid; wait $pid'";
+  const int code = run(cmd, log);
+  EXPECT_EQ(code, 0) << log;
+  ASSERT_NE(log.find("stopped by SIGTERM"), std::string::npos) << "the run ended before the signal?\n" << log;
+  const auto at = log.find("--restart ");
+  ASSERT_NE(at, std::string::npos) << log;
+  const std::string snapshot = log.substr(at + 10, log.find_first_of(" \n", at + 10) - at - 10);
+  ASSERT_TRUE(fs::exists(snapshot)) << snapshot;
+  ASSERT_EQ(run(bin() + " " + c + " --output " + cut.string() + " --restart " + snapshot, log), 0) << log;
+  EXPECT_EQ(h5diff(snap(full, 300), snap(cut, 300), "/blocks"), 0);
+  EXPECT_EQ(slurp(full / "flow_history.csv"), slurp(cut / "flow_history.csv"));
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(cut / "snapshots")) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST(Snapshots, TetheredSnapshotStartsFreeFlight) {
+  // The paper's workflow without the fluid (this version runs fliers only with aerodynamics none or
+  // constant): tethered to t/T = 5, then Case 1 restarted from the t/T = 5 snapshot. The restart
+  // switches the phase to free, the body starts to fall under gravity, and the time series carries on
+  // from step 2000 with the tethered rows in front.
+  const fs::path teth = tmp("tethered"), free = tmp("case1");
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + case_file("drosophila/tethered.yaml") + " -q --set dynamics.aerodynamics=none --output " +
+                    teth.string(),
+                log),
+            0)
+      << log;
+  const std::string s5 = snap(teth, 2000);
+  ASSERT_TRUE(fs::exists(s5)) << log;
+  ASSERT_EQ(run(bin() + " " + case_file("drosophila/case1.yaml") +
+                    " --set dynamics.aerodynamics=none --set time.steps=2400 --output " + free.string() + " --restart " + s5,
+                log),
+            0)
+      << log;
+  EXPECT_NE(log.find("phase tethered"), std::string::npos) << log;
+  EXPECT_NE(log.find("phase=free mode=free from t/T=5"), std::string::npos) << log;
+  const auto steps = steps_of(free / "timeseries.csv");
+  ASSERT_EQ(steps.size(), 2401u);
+  for (long n = 0; n <= 2400; ++n) EXPECT_EQ(steps[static_cast<std::size_t>(n)], n);
+  // Falling from rest for one cycle: Z = -g t^2 / 2 with t = T = 1/218 s (no aerodynamic force).
+  std::ifstream in(free / "timeseries.csv");
+  std::string line, last;
+  while (std::getline(in, line)) last = line;
+  std::vector<double> row;
+  std::stringstream ss(last);
+  for (std::string f; std::getline(ss, f, ',');) row.push_back(f.empty() ? 0.0 : std::stod(f));
+  const double T = row[1] / row[2], t = T;
+  EXPECT_NEAR(row[5], -0.5 * 9.80665 * t * t, 1e-12);
+  // A restart of another case type is refused.
+  std::string msg;
+  EXPECT_EQ(run(bin() + " " + case_file("verification/free_fall.yaml") + " -q --output " + (free / "x").string() +
+                    " --restart " + s5,
+                msg),
+            2)
+      << msg;
+}
