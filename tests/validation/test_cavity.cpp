@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -99,4 +100,37 @@ TEST(Cavity, Re1000OnAStretched97x97MatchesGhia) {
               rms_v);
   EXPECT_LT(rms_u, 0.025);
   EXPECT_LT(rms_v, 0.025);
+}
+
+TEST(Cavity, SteadyProfilesBarelyDependOnBeta) {
+  // beta only enters the scheme through the Roe dissipation, so the converged profiles differ by the
+  // dissipation's beta dependence alone. Coarse grid to fit the CI budget: on 33 x 33 the difference
+  // between beta = 1 and 10 is 0.14% of the lid speed (tolerance here 0.2%); it falls with the grid
+  // (measured 0.47%/0.98% on 17 x 17, 0.137%/0.140% on 33 x 33, 0.023%/0.028% on 65 x 65 in u/v,
+  // docs/method.md), so the 0.1% holds from 65 x 65, which takes 25 min and is run by hand:
+  //   FREEFLIGHT_BETA_GRID=65 build/tests/validation_tests --gtest_filter='*Beta*'
+  const char* env = std::getenv("FREEFLIGHT_BETA_GRID");
+  const int n = env ? std::atoi(env) : 33;
+  const double tolerance = n >= 65 ? 0.001 : 0.002;
+  std::vector<std::vector<std::vector<double>>> u, v;
+  for (const char* beta : {"1", "10"}) {
+    const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / (std::string("cavity_beta") + beta);
+    fs::remove_all(out);
+    std::string log;
+    const std::string args = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/validation/cavity.yaml -q --output " +
+                             out.string() + " --set flow.beta=" + beta + " --set 'grid.blocks[0].dims=[" +
+                             std::to_string(n) + "," + std::to_string(n) + ",3]' --set 'grid.blocks[0].cartesian.extent_max=[1,1," +
+                             std::to_string(2.0 / (n - 1)) + "]' --set flow.steady_tolerance=1e-7 --set flow.steady_max_iterations=400000";
+    ASSERT_EQ(run(args, log), 0) << log;
+    u.push_back(read_numbers(out / "lines" / "u_vertical.csv"));
+    v.push_back(read_numbers(out / "lines" / "v_horizontal.csv"));
+  }
+  double du = 0.0, dv = 0.0;
+  for (std::size_t m = 0; m < u[0].size(); ++m) {
+    du = std::max(du, std::abs(u[0][m][5] - u[1][m][5]));
+    dv = std::max(dv, std::abs(v[0][m][6] - v[1][m][6]));
+  }
+  std::printf("cavity Re=100 %dx%d, beta 1 vs 10: max |du| = %.2e, max |dv| = %.2e of the lid speed\n", n, n, du, dv);
+  EXPECT_LT(du, tolerance);
+  EXPECT_LT(dv, tolerance);
 }
