@@ -342,7 +342,9 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   const std::int64_t every = c.output.sample_every_steps;
   SnapshotSeries series(out_dir, c.output.snapshots.keep);
   const std::int64_t snap_every = c.output.snapshots.every_steps;
+  std::string last_snapshot = restart;
   auto snapshot = [&](std::int64_t step, double t) {
+    last_snapshot = series.path(step);
     core::PhaseTimers::Scope scope(timers, "snapshots");
     write_flow_snapshot(series, solver, part, snapshot_info(c, step, t, steady ? 0.0 : d.dt, 0.0, "", solver.time_levels()),
                         blocks_text);
@@ -369,7 +371,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
         return stopped == 0;
       });
     }
-    solver.check_finite(st.iterations);
+    solver.check_finite(fmt::format("iteration {}", st.iterations));
     log.info("steady: {} after {} iterations, relative residual {:.3e}, max |div u| {:.3e} at ({}, {}, {})",
              st.converged ? "converged" : (stopped ? "stopped by a signal" : "NOT converged (iteration limit)"),
              st.iterations, st.relative_residual, st.max_divergence, st.worst[0] + 1, st.worst[1] + 1, st.worst[2] + 1);
@@ -382,11 +384,15 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       const double t = c.time.start + static_cast<double>(n) * d.dt;
       const double w0 = core::wall_seconds();
       flow::IterationStats st;
-      {
+      try {
         core::PhaseTimers::Scope scope(timers, "flow");
         st = solver.step(d.dt, t);
+        solver.check_finite(fmt::format("step {}", n));
+      } catch (const core::DivergedError& e) {
+        throw core::DivergedError(fmt::format("step {} (t = {:.6g}): {}{}", n, t, e.what(),
+                                              last_snapshot.empty() ? std::string()
+                                                                    : "; the last good snapshot is kept: " + last_snapshot));
       }
-      solver.check_finite(n);
       core::KeyValueLine line;
       line.add("step", n).add("t", t).add("it", static_cast<std::int64_t>(st.iterations));
       line.add("res", st.relative_residual, "{:.2e}").add("div", st.max_divergence, "{:.2e}");

@@ -11,6 +11,8 @@ namespace freeflight::flow {
 namespace {
 
 constexpr int kStep[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+/// A residual this many times its first value in a step (or a steady run) is a blow-up.
+constexpr double kBlowUp = 1e8;
 
 /// MUSCL limiter applied to the two one-sided differences (1 = unlimited kappa scheme).
 double limited(const std::string& limiter, double a, double b) {
@@ -221,6 +223,16 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
       }
 }
 
+void BlockSolver::set_point(int i, int j, int k, const State& q) {
+  const std::size_t n = m_block.index(i, j, k);
+  for (int c = 0; c < 4; ++c) m_q[c][n] = q[c];
+}
+
+void BlockSolver::exchange_q_and_fringes() {
+  exchange_q();
+  if (m_coupling.fringe) m_coupling.fringe(*this);
+}
+
 State BlockSolver::q(int i, int j, int k) const {
   const std::size_t n = m_block.index(i, j, k);
   return State(m_q[0][n], m_q[1][n], m_q[2][n], m_q[3][n]);
@@ -234,7 +246,7 @@ void BlockSolver::initialize(const State& q0, double t) {
   }
   m_t = t;
   m_levels = 1;
-  exchange_q();
+  exchange_q_and_fringes();
   apply_bcs(t);
 }
 
@@ -245,14 +257,14 @@ void BlockSolver::set_state(const std::function<State(const Vec3&)>& f, double t
   }
   m_t = t;
   m_levels = 1;
-  exchange_q();
+  exchange_q_and_fringes();
   apply_bcs(t);
 }
 
 double BlockSolver::kinetic_energy() const {
   double e = 0.0;
   for (std::size_t p = 0; p < m_block.size(); ++p) {
-    if (!m_active[p]) continue;
+    if (!m_active[p] || m_iblank[p] != kField) continue;
     e += 0.5 * (m_q[1][p] * m_q[1][p] + m_q[2][p] * m_q[2][p] + m_q[3][p] * m_q[3][p]) * m_vol[p];
   }
   return e;
@@ -552,7 +564,7 @@ IterationStats BlockSolver::iterate() {
   if (m_coupling.max) m_coupling.max(&st.max_divergence, 1);
   for (int c = 0; c < 4; ++c) st.residual[c] = std::sqrt(sums[c] / std::max(sums[4], 1.0));
   lusgs();
-  exchange_q();
+  exchange_q_and_fringes();
   apply_bcs(m_t);
   return st;
 }
@@ -572,8 +584,15 @@ IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, i
     s.converged = s.relative_residual < tolerance;
     st = s;
     if (!std::isfinite(norm)) {
-      check_finite(it);
-      throw core::DivergedError(fmt::format("block '{}': the residual is not finite at iteration {}", m_block.name(), it));
+      check_finite(fmt::format("{} {}", m_dt > 0 ? "sub-iteration" : "iteration", it));
+      throw core::DivergedError(fmt::format("block '{}': the residual is not finite at iteration {}: {}",
+                                            m_block.name(), it, nonfinite_residual_point()));
+    }
+    if (s.relative_residual > kBlowUp) {
+      throw core::DivergedError(fmt::format(
+          "block '{}': the residual grew by {:.3g} at iteration {} (a blow-up); the largest |div u| = {:.3g} is at "
+          "(i, j, k) = ({}, {}, {}) (1-based)",
+          m_block.name(), s.relative_residual, it, s.max_divergence, s.worst[0] + 1, s.worst[1] + 1, s.worst[2] + 1));
     }
     if (monitor && every > 0 && (it % every == 0 || s.converged) && !monitor(s)) break;
     if (s.converged) break;
@@ -597,8 +616,15 @@ IterationStats BlockSolver::step(double dt, double t_new) {
     s.converged = s.relative_residual < m_p.residual_drop && s.max_divergence < m_p.divergence_tolerance;
     st = s;
     if (!std::isfinite(norm)) {
-      check_finite(it);
-      throw core::DivergedError(fmt::format("block '{}': the residual is not finite at sub-iteration {}", m_block.name(), it));
+      check_finite(fmt::format("{} {}", m_dt > 0 ? "sub-iteration" : "iteration", it));
+      throw core::DivergedError(fmt::format("block '{}': the residual is not finite at sub-iteration {}: {}",
+                                            m_block.name(), it, nonfinite_residual_point()));
+    }
+    if (s.relative_residual > kBlowUp) {
+      throw core::DivergedError(fmt::format(
+          "block '{}': the residual grew by {:.3g} within the step at sub-iteration {} (a blow-up); the largest "
+          "|div u| = {:.3g} is at (i, j, k) = ({}, {}, {}) (1-based)",
+          m_block.name(), s.relative_residual, it, s.max_divergence, s.worst[0] + 1, s.worst[1] + 1, s.worst[2] + 1));
     }
     if (s.converged) break;
   }
@@ -638,7 +664,7 @@ void BlockSolver::restore(const std::array<std::vector<double>, 4>& current,
   }
   m_t = t;
   m_levels = std::clamp(levels, 1, 2);
-  exchange_q();
+  exchange_q_and_fringes();
   apply_bcs(t);
   m_qn = m_q;
 }
@@ -668,17 +694,39 @@ std::array<std::vector<double>, 3> BlockSolver::vorticity() const {
   return w;
 }
 
-void BlockSolver::check_finite(std::int64_t step) const {
+std::string BlockSolver::nonfinite_residual_point() const {
+  // The first non-finite residual, else the largest |R/V| (whose square overflowed the norm).
+  const grid::Dims n = m_block.dims();
+  double worst = -1.0;
+  std::array<int, 4> at{0, 0, 0, 0};
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) {
+        const std::size_t p = m_block.index(i, j, k);
+        if (!m_active[p] || m_iblank[p] != kField) continue;
+        for (int c = 0; c < 4; ++c) {
+          const double r = std::isfinite(m_res[c][p]) ? std::abs(m_res[c][p] / m_vol[p]) : HUGE_VAL;
+          if (r > worst) worst = r, at = {i, j, k, c};
+        }
+      }
+  const std::size_t p = m_block.index(at[0], at[1], at[2]);
+  return fmt::format("the worst point (i, j, k) = ({}, {}, {}) (1-based), equation {} (|R/V| = {:.3g}), where p, u, v, w "
+                     "= {:.3g}, {:.3g}, {:.3g}, {:.3g}",
+                     at[0] + 1, at[1] + 1, at[2] + 1, "puvw"[at[3]], worst, m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]);
+}
+
+void BlockSolver::check_finite(const std::string& when) const {
   const grid::Dims n = m_block.dims();
   for (int k = 0; k < n.nk; ++k)
     for (int j = 0; j < n.nj; ++j)
       for (int i = 0; i < n.ni; ++i) {
         const std::size_t p = m_block.index(i, j, k);
+        if (m_iblank[p] == kHole) continue;
         for (int c = 0; c < 4; ++c) {
           if (!std::isfinite(m_q[c][p])) {
-            throw core::DivergedError(fmt::format("the flow diverged at step {}: block '{}', point (i, j, k) = ({}, {}, {}) "
+            throw core::DivergedError(fmt::format("the flow diverged at {}: block '{}', point (i, j, k) = ({}, {}, {}) "
                                                   "(1-based) has {} = {}",
-                                                  step, m_block.name(), i + 1, j + 1, k + 1, "puvw"[c], m_q[c][p]));
+                                                  when, m_block.name(), i + 1, j + 1, k + 1, "puvw"[c], m_q[c][p]));
           }
         }
       }

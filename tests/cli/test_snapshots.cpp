@@ -282,3 +282,24 @@ TEST(Snapshots, TetheredSnapshotStartsFreeFlight) {
             2)
       << msg;
 }
+
+TEST(Snapshots, ADivergingRunExits3NamingStepBlockAndPointAndKeepsTheLastGoodSnapshot) {
+  // Stokes' plate continued from step 4 with an absurd plate speed: the flux overflows at step 5.
+  const fs::path out = tmp("diverged");
+  const std::string c = case_file("validation/stokes_plate.yaml") + " -q --set output.snapshots.every_steps=2 --output " +
+                        out.string();
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=4", log), 0) << log;
+  const std::string good = slurp(snap(out, 4));
+  std::string msg;
+  EXPECT_EQ(run(bin() + " " + c + " --set time.steps=8 --restart " + snap(out, 4) +
+                    " --set 'grid.blocks[0].boundaries.jmin.velocity=[1e200,0,0]'",
+                msg),
+            3)
+      << msg;
+  for (const char* says : {"step 5", "block 'plate'", "point (i, j, k) = (", "the last good snapshot is kept"}) {
+    EXPECT_NE(msg.find(says), std::string::npos) << says << "\n" << msg;
+  }
+  EXPECT_EQ(slurp(snap(out, 4)), good);
+  EXPECT_EQ(run(bin() + " " + c + " --set time.steps=8 --restart " + snap(out, 4)), 0);
+}

@@ -70,6 +70,11 @@ struct Coupling {
   /// this part owns it) instead of found from the local faces.
   bool decomposed = false;
   std::optional<std::array<int, 3>> pressure_reference;
+  /// Called after every sub-iteration's update (and after initialize/set_state/restore), before the
+  /// boundary conditions: the overset coupling sets the fringe receivers (iblank = -1) here with
+  /// BlockSolver::set_point. Holes (iblank = 0) are never read by a field point's stencil when every
+  /// hole is wrapped in two layers of fringe points, as the overset module guarantees.
+  std::function<void(class BlockSolver&)> fringe;
 };
 
 /// What one pseudo-time iteration or one physical step ended with.
@@ -108,7 +113,7 @@ class BlockSolver {
   /// divergence cancels term by term like the Thomas-Lombard metrics. One rank only in this version.
   void set_motion(const RigidMotion& m);
 
-  /// Kinetic energy 1/2 sum |u|^2 V over the solved points (each periodic seam point once).
+  /// Kinetic energy 1/2 sum |u|^2 V over the solved field points (each periodic seam point once).
   double kinetic_energy() const;
 
   /// Pseudo-time iterations on the steady equations until the residual L2 has fallen by `tolerance`
@@ -123,6 +128,8 @@ class BlockSolver {
 
   /// Primitive state at a point.
   State q(int i, int j, int k) const;
+  /// Sets the state at a point of the current level (fringe receivers, from Coupling::fringe).
+  void set_point(int i, int j, int k, const State& q);
   const grid::Block& block() const { return m_block; }
   std::vector<std::int8_t>& iblank() { return m_iblank; }
   const std::vector<std::int8_t>& iblank() const { return m_iblank; }
@@ -139,8 +146,10 @@ class BlockSolver {
   /// Vorticity (x, y, z) at the real points, i fastest: central differences through the metrics
   /// (the ghosts' reflected values at boundaries).
   std::array<std::vector<double>, 3> vorticity() const;
-  /// Throws core::DivergedError naming the worst point when the state is not finite.
-  void check_finite(std::int64_t step) const;
+  /// Throws core::DivergedError naming the worst point when the state at a field or fringe point is
+  /// not finite (holes are not looked at).
+  /// `when` names the moment in the message ("step 12").
+  void check_finite(const std::string& when) const;
 
  private:
   void apply_bcs(double t);
@@ -171,6 +180,8 @@ class BlockSolver {
   void fill_ghost_band(std::vector<double>& a) const;
   void update_face_area_vectors();  ///< m_face_S from the node area vectors
   void exchange_q();
+  void exchange_q_and_fringes();
+  std::string nonfinite_residual_point() const;  ///< where the residual first is not finite, for messages
   std::vector<double> m_work_rho_sum, m_work_rho_v, m_work_diag_p, m_work_diag_u;
   std::array<std::vector<double>, 3> m_work_rho;
   std::size_t m_pressure_reference = static_cast<std::size_t>(-1);  ///< point where p = 0 in a closed domain

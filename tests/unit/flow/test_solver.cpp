@@ -64,7 +64,7 @@ TEST(Solver, UnsupportedFacesAndDivergenceAreReportedPlainly) {
   flow::BlockSolver s(b, faces, flow::FlowParams{});
   s.initialize(State(std::nan(""), 0, 0, 0), 0.0);
   try {
-    s.check_finite(7);
+    s.check_finite("step 7");
     FAIL() << "no error";
   } catch (const core::DivergedError& e) {
     EXPECT_NE(std::string(e.what()).find("the flow diverged at step 7: block 'curved', point (i, j, k)"), std::string::npos)
@@ -102,4 +102,61 @@ TEST(Solver, FreeStreamAndRestArePreservedOnARigidlyMovingCurvilinearBlock) {
   }
   // With the plain grid terms k_t = -x_t . S the same run drifts to 1.5e-3 (measured): the identity
   // sum_d delta_d (r x S_d) = 0 then holds only to truncation error (1e-6 on this block).
+}
+
+TEST(Solver, FringePointsAreSetFromOutsideAndHolesAreNeverRead) {
+  // The overset contract: a hole (NaN here, so any read would show) wrapped in two layers of fringe
+  // receivers that the coupling sets between sub-iterations; the field points around stay a uniform
+  // stream, the fringes hold what was set, the holes are untouched and ignored by the checks.
+  const grid::Block b = curvilinear(13);
+  const State q0(0.1, 1.0, 0.3, -0.2);
+  std::array<flow::FaceBc, 6> faces;
+  for (auto& f : faces) {
+    f.type = flow::BcType::kFarfield;
+    f.pressure = q0[0];
+  }
+  flow::FlowParams p;
+  p.max_subiterations = 5;
+  int calls = 0;
+  auto in_box = [](int i, int j, int k, int lo, int hi) {
+    return i >= lo && i <= hi && j >= lo && j <= hi && k >= lo && k <= hi;
+  };
+  flow::Coupling coupling;
+  coupling.fringe = [&](flow::BlockSolver& s) {
+    ++calls;
+    const auto n = s.block().dims();
+    for (int k = 0; k < n.nk; ++k)
+      for (int j = 0; j < n.nj; ++j)
+        for (int i = 0; i < n.ni; ++i)
+          if (s.iblank()[s.block().index(i, j, k)] == flow::kFringe) s.set_point(i, j, k, q0);
+  };
+  flow::BlockSolver s(b, faces, p, coupling);
+  const auto n = b.dims();
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) {
+        auto& ib = s.iblank()[b.index(i, j, k)];
+        if (in_box(i, j, k, 5, 7)) ib = flow::kHole;
+        else if (in_box(i, j, k, 3, 9)) ib = flow::kFringe;
+      }
+  s.initialize(State(0.0, 0.5, 0.0, 0.0), 0.0);  // fringes set by the coupling, the rest relaxes to q0
+  for (int k = 5; k <= 7; ++k)
+    for (int j = 5; j <= 7; ++j)
+      for (int i = 5; i <= 7; ++i) s.set_point(i, j, k, State::Constant(std::nan("")));
+  for (int step = 1; step <= 5; ++step) s.step(0.05, 0.05 * step);
+  EXPECT_NO_THROW(s.check_finite("step 5"));
+  EXPECT_GT(calls, 5);
+  EXPECT_TRUE(std::isfinite(s.kinetic_energy()));
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) {
+        const State q = s.q(i, j, k);
+        if (in_box(i, j, k, 5, 7)) {
+          EXPECT_TRUE(std::isnan(q[1])) << i << " " << j << " " << k;
+        } else if (in_box(i, j, k, 3, 9)) {
+          EXPECT_EQ((q - q0).cwiseAbs().maxCoeff(), 0.0);
+        } else {
+          EXPECT_TRUE(q.allFinite()) << i << " " << j << " " << k;
+        }
+      }
 }
