@@ -4,7 +4,10 @@
 #   1. integrates the torque-free rigid body (the intermediate-axis flip) and prints its flips,
 #   2. exports the wing kinematics of the paper's Case 1 and Case 2 and draws Figs. 4 and 5,
 #   3. solves the lid-driven cavity at Re = 100 and compares it with Ghia et al. (about a minute),
-#   4. validates the fruit-fly hover Case 2 and prints its derived quantities (u_ref, Re, k, memory).
+#   4. runs the Taylor-Green vortex and Stokes' plate against their exact solutions (half a minute),
+#      stopping and restarting Stokes' plate from a snapshot on the way,
+#   5. runs the paper's tethered -> free-flight restart workflow without the fluid (a second),
+#   6. validates the fruit-fly hover Case 2 and prints its derived quantities (u_ref, Re, k, memory).
 # Later versions run the coarse fruit-fly hover itself.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -34,6 +37,25 @@ echo "== 3. lid-driven cavity, Re = 100, 65 x 65: cases/validation/cavity.yaml =
 mpiexec -n 1 "$ff" cases/validation/cavity.yaml --output "$out/cavity" --log-level warn
 /usr/bin/python3 scripts/plot_cavity.py "$out/cavity" --out "$out/figures/cavity.png"
 
-echo "== 4. fruit-fly hover Case 2: validate and print derived quantities (dry run) =="
+/usr/bin/python3 scripts/plot_snapshot.py "$out/cavity"/snapshots/snapshot_*.h5 --field vorticity_z --arrows \
+  --out "$out/figures/cavity_vorticity.png"
+
+echo "== 4. Taylor-Green vortex and Stokes' plate (with a restart) =="
+mpiexec -n 1 "$ff" cases/validation/taylor_green.yaml --output "$out/taylor_green" --log-level warn
+/usr/bin/python3 scripts/plot_validation.py taylor_green "$out/taylor_green" --out "$out/figures/taylor_green.png"
+rm -rf "$out/stokes_plate"
+mpiexec -n 1 "$ff" cases/validation/stokes_plate.yaml --output "$out/stokes_plate" --log-level warn \
+  --set time.steps=600 --set output.snapshots.every_steps=600
+mpiexec -n 2 "$ff" cases/validation/stokes_plate.yaml --output "$out/stokes_plate" --log-level warn \
+  --restart "$out/stokes_plate/snapshots/snapshot_00000600.h5"
+echo "(steps 1-600 on 1 rank, then restarted from the step-600 snapshot on 2 ranks to step 1200)"
+/usr/bin/python3 scripts/plot_validation.py stokes "$out/stokes_plate" --out "$out/figures/stokes.png"
+
+echo "== 5. tethered to t/T = 5, then Case 1 from the t/T = 5 snapshot (no fluid in this version) =="
+mpiexec -n 1 "$ff" cases/drosophila/tethered.yaml --output "$out/tethered" --set dynamics.aerodynamics=none --quiet
+mpiexec -n 1 "$ff" cases/drosophila/case1.yaml --output "$out/case1" --set dynamics.aerodynamics=none \
+  --restart "$out/tethered/snapshots/snapshot_00002000.h5" 2>&1 | grep -E "restart|phase=|done"
+
+echo "== 6. fruit-fly hover Case 2: validate and print derived quantities (dry run) =="
 mpiexec -n 1 "$ff" cases/drosophila/case2.yaml --dry-run --output "$out/case2"
 echo "run-demo.sh: done; outputs in $out"
