@@ -104,14 +104,15 @@ TEST(Cavity, Re1000OnAStretched97x97MatchesGhia) {
 
 TEST(Cavity, SteadyProfilesBarelyDependOnBeta) {
   // beta only enters the scheme through the Roe dissipation, so the converged profiles differ by the
-  // dissipation's beta dependence alone. Coarse grid to fit the CI budget: on 33 x 33 the difference
-  // between beta = 1 and 10 is 0.14% of the lid speed (tolerance here 0.2%); it falls with the grid
-  // (measured 0.47%/0.98% on 17 x 17, 0.137%/0.140% on 33 x 33, 0.023%/0.028% on 65 x 65 in u/v,
-  // docs/method.md), so the 0.1% holds from 65 x 65, which takes 25 min and is run by hand:
+  // dissipation's beta dependence alone: < 0.1% of the lid speed between beta = 1 and 10. On 49 x 49
+  // (about 4 min; the Ghia test's 65 x 65 would take 10) the measured difference is 0.049% (u) and
+  // 0.041% (v); it falls with the grid (0.47%/0.98% on 17 x 17, 0.137%/0.140% on 33 x 33,
+  // 0.023%/0.028% on 65 x 65; docs/method.md). Another grid, by hand:
   //   FREEFLIGHT_BETA_GRID=65 build/tests/validation_tests --gtest_filter='*Beta*'
+  // (grids below 49 x 49 are held to 0.2%).
   const char* env = std::getenv("FREEFLIGHT_BETA_GRID");
-  const int n = env ? std::atoi(env) : 33;
-  const double tolerance = n >= 65 ? 0.001 : 0.002;
+  const int n = env ? std::atoi(env) : 49;
+  const double tolerance = n >= 49 ? 0.001 : 0.002;
   std::vector<std::vector<std::vector<double>>> u, v;
   for (const char* beta : {"1", "10"}) {
     const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / (std::string("cavity_beta") + beta);
