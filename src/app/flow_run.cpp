@@ -159,15 +159,7 @@ class Probes {
   std::unique_ptr<io::CsvWriter> m_probe_csv;
 };
 
-/// The real points of a block array, i fastest.
-std::vector<double> real_points(const grid::Block& b, const std::vector<double>& a) {
-  std::vector<double> out;
-  out.reserve(static_cast<std::size_t>(b.dims().points()));
-  for (int k = 0; k < b.dims().nk; ++k)
-    for (int j = 0; j < b.dims().nj; ++j)
-      for (int i = 0; i < b.dims().ni; ++i) out.push_back(a[b.index(i, j, k)]);
-  return out;
-}
+using grid::real_points;
 
 constexpr const char* kVar[4] = {"p", "u", "v", "w"};
 constexpr const char* kVarUnits[4] = {"rho u_ref^2 (non-dimensional pressure)", "u_ref", "u_ref", "u_ref"};
@@ -362,7 +354,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       st = solver.solve_steady(max_it, fc.steady_tolerance, 100, [&](const flow::IterationStats& s) {
         core::KeyValueLine line;
         line.add("it", static_cast<std::int64_t>(s.iterations)).add("rel_res", s.relative_residual, "{:.3e}");
-        line.add("res_p", s.residual[0], "{:.3e}").add("res_u", s.residual[1], "{:.3e}").add("res_v", s.residual[2], "{:.3e}");
+        for (int v = 0; v < 4; ++v) line.add(fmt::format("res_{}", kVar[v]), s.residual[v], "{:.3e}");
         line.add("div", s.max_divergence, "{:.3e}");
         log.info("{}", line.str());
         if (auto pr = progress.update(s.iterations, core::wall_seconds() - wall0)) log.info("{}", *pr);
@@ -395,7 +387,9 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       }
       core::KeyValueLine line;
       line.add("step", n).add("t", t).add("it", static_cast<std::int64_t>(st.iterations));
-      line.add("res", st.relative_residual, "{:.2e}").add("div", st.max_divergence, "{:.2e}");
+      line.add("res", st.relative_residual, "{:.2e}");
+      for (int v = 0; v < 4; ++v) line.add(fmt::format("res_{}", kVar[v]), st.residual[v], "{:.2e}");
+      line.add("div", st.max_divergence, "{:.2e}");
       line.add("dt_wall", core::wall_seconds() - w0, "{:.3f}");
       log.info("{}", line.str());
       history_row(n, t, st);

@@ -569,33 +569,38 @@ IterationStats BlockSolver::iterate() {
   return st;
 }
 
+IterationStats BlockSolver::measured_iteration(int it, double& first) {
+  IterationStats s = iterate();
+  const double norm = std::sqrt(s.residual[0] * s.residual[0] / (m_p.beta * m_p.beta) + s.residual[1] * s.residual[1] +
+                                s.residual[2] * s.residual[2] + s.residual[3] * s.residual[3]);
+  if (it == 1) first = norm > 0 ? norm : 1.0;
+  s.iterations = it;
+  s.relative_residual = norm / first;
+  const std::string when = fmt::format("{} {}", m_dt > 0 ? "sub-iteration" : "iteration", it);
+  if (!std::isfinite(norm)) {
+    check_finite(when);
+    throw core::DivergedError(fmt::format("block '{}': the residual is not finite at {}: {}", m_block.name(), when,
+                                          nonfinite_residual_point()));
+  }
+  if (s.relative_residual > kBlowUp) {
+    throw core::DivergedError(fmt::format(
+        "block '{}': the residual grew by {:.3g} at {} (a blow-up); the largest |div u| = {:.3g} is at (i, j, k) = "
+        "({}, {}, {}) (1-based)",
+        m_block.name(), s.relative_residual, when, s.max_divergence, s.worst[0] + 1, s.worst[1] + 1, s.worst[2] + 1));
+  }
+  return s;
+}
+
 IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, int every,
                                          const std::function<bool(const IterationStats&)>& monitor) {
   m_dt = 0.0;
   IterationStats st;
   double first = 0.0;
   for (int it = 1; it <= max_iterations; ++it) {
-    IterationStats s = iterate();
-    const double norm = std::sqrt(s.residual[0] * s.residual[0] / (m_p.beta * m_p.beta) + s.residual[1] * s.residual[1] +
-                                  s.residual[2] * s.residual[2] + s.residual[3] * s.residual[3]);
-    if (it == 1) first = norm > 0 ? norm : 1.0;
-    s.iterations = it;
-    s.relative_residual = norm / first;
-    s.converged = s.relative_residual < tolerance;
-    st = s;
-    if (!std::isfinite(norm)) {
-      check_finite(fmt::format("{} {}", m_dt > 0 ? "sub-iteration" : "iteration", it));
-      throw core::DivergedError(fmt::format("block '{}': the residual is not finite at iteration {}: {}",
-                                            m_block.name(), it, nonfinite_residual_point()));
-    }
-    if (s.relative_residual > kBlowUp) {
-      throw core::DivergedError(fmt::format(
-          "block '{}': the residual grew by {:.3g} at iteration {} (a blow-up); the largest |div u| = {:.3g} is at "
-          "(i, j, k) = ({}, {}, {}) (1-based)",
-          m_block.name(), s.relative_residual, it, s.max_divergence, s.worst[0] + 1, s.worst[1] + 1, s.worst[2] + 1));
-    }
-    if (monitor && every > 0 && (it % every == 0 || s.converged) && !monitor(s)) break;
-    if (s.converged) break;
+    st = measured_iteration(it, first);
+    st.converged = st.relative_residual < tolerance;
+    if (monitor && every > 0 && (it % every == 0 || st.converged) && !monitor(st)) break;
+    if (st.converged) break;
   }
   return st;
 }
@@ -607,26 +612,9 @@ IterationStats BlockSolver::step(double dt, double t_new) {
   IterationStats st;
   double first = 0.0;
   for (int it = 1; it <= m_p.max_subiterations; ++it) {
-    IterationStats s = iterate();
-    const double norm = std::sqrt(s.residual[0] * s.residual[0] / (m_p.beta * m_p.beta) + s.residual[1] * s.residual[1] +
-                                  s.residual[2] * s.residual[2] + s.residual[3] * s.residual[3]);
-    if (it == 1) first = norm > 0 ? norm : 1.0;
-    s.iterations = it;
-    s.relative_residual = norm / first;
-    s.converged = s.relative_residual < m_p.residual_drop && s.max_divergence < m_p.divergence_tolerance;
-    st = s;
-    if (!std::isfinite(norm)) {
-      check_finite(fmt::format("{} {}", m_dt > 0 ? "sub-iteration" : "iteration", it));
-      throw core::DivergedError(fmt::format("block '{}': the residual is not finite at sub-iteration {}: {}",
-                                            m_block.name(), it, nonfinite_residual_point()));
-    }
-    if (s.relative_residual > kBlowUp) {
-      throw core::DivergedError(fmt::format(
-          "block '{}': the residual grew by {:.3g} within the step at sub-iteration {} (a blow-up); the largest "
-          "|div u| = {:.3g} is at (i, j, k) = ({}, {}, {}) (1-based)",
-          m_block.name(), s.relative_residual, it, s.max_divergence, s.worst[0] + 1, s.worst[1] + 1, s.worst[2] + 1));
-    }
-    if (s.converged) break;
+    st = measured_iteration(it, first);
+    st.converged = st.relative_residual < m_p.residual_drop && st.max_divergence < m_p.divergence_tolerance;
+    if (st.converged) break;
   }
   m_qnm1 = m_qn;
   m_qn = m_q;
@@ -635,14 +623,7 @@ IterationStats BlockSolver::step(double dt, double t_new) {
 }
 
 std::vector<double> BlockSolver::real_values(int level, int c) const {
-  const auto& a = level == 0 ? m_q[c] : m_qnm1[c];
-  const grid::Dims n = m_block.dims();
-  std::vector<double> out;
-  out.reserve(static_cast<std::size_t>(n.points()));
-  for (int k = 0; k < n.nk; ++k)
-    for (int j = 0; j < n.nj; ++j)
-      for (int i = 0; i < n.ni; ++i) out.push_back(a[m_block.index(i, j, k)]);
-  return out;
+  return grid::real_points(m_block, level == 0 ? m_q[c] : m_qnm1[c]);
 }
 
 void BlockSolver::restore(const std::array<std::vector<double>, 4>& current,

@@ -71,6 +71,15 @@ Block cut(const Block& global, const std::array<int, 3>& begin, const std::array
   return local;
 }
 
+std::vector<double> real_points(const Block& b, const std::vector<double>& a) {
+  std::vector<double> out;
+  out.reserve(static_cast<std::size_t>(b.dims().points()));
+  for (int k = 0; k < b.dims().nk; ++k)
+    for (int j = 0; j < b.dims().nj; ++j)
+      for (int i = 0; i < b.dims().ni; ++i) out.push_back(a[b.index(i, j, k)]);
+  return out;
+}
+
 double central_difference(const Block& b, const std::vector<double>& f, int dir, int i, int j, int k) {
   const int* s = kStep[dir];
   return 0.5 * (f[b.index(i + s[0], j + s[1], k + s[2])] - f[b.index(i - s[0], j - s[1], k - s[2])]);

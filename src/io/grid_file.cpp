@@ -14,15 +14,7 @@
 namespace freeflight::io {
 namespace {
 
-/// Real points of one array of a block, in [k][j][i] order.
-std::vector<double> real_points(const grid::Block& b, const std::vector<double>& a) {
-  std::vector<double> out;
-  out.reserve(static_cast<std::size_t>(b.dims().points()));
-  for (int k = 0; k < b.dims().nk; ++k)
-    for (int j = 0; j < b.dims().nj; ++j)
-      for (int i = 0; i < b.dims().ni; ++i) out.push_back(a[b.index(i, j, k)]);
-  return out;
-}
+using grid::real_points;
 
 void check(herr_t status, const std::string& what) {
   if (status < 0) throw core::IoError(fmt::format("HDF5: cannot {}", what));

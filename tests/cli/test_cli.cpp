@@ -11,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -40,12 +42,7 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using freeflight::test::slurp;
 
 const std::string kTethered = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/drosophila/tethered.yaml";
 

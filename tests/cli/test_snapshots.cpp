@@ -14,18 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "../support/process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-int run(const std::string& cmd, std::string& out) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return -1;
-  std::array<char, 4096> b{};
-  while (std::fgets(b.data(), b.size(), p)) out += b.data();
-  const int s = pclose(p);
-  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-}
+int run(const std::string& cmd, std::string& out) { return freeflight::test::run_command(cmd, out); }
 
 int run(const std::string& cmd) {
   std::string out;
@@ -75,12 +70,7 @@ std::vector<long> steps_of(const fs::path& csv) {
   return steps;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using freeflight::test::slurp;
 
 }  // namespace
 

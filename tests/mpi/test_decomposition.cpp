@@ -11,32 +11,13 @@
 #include <sstream>
 #include <vector>
 
+#include "../support/process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-int run(const std::string& cmd, std::string& out) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return -1;
-  std::array<char, 4096> b{};
-  while (std::fgets(b.data(), b.size(), p)) out += b.data();
-  const int s = pclose(p);
-  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-}
-
-std::vector<std::vector<double>> read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<double>> rows;
-  std::string line;
-  std::getline(in, line);  // units
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<double> r;
-    std::stringstream s(line);
-    for (std::string f; std::getline(s, f, ',');) r.push_back(std::stod(f));
-    rows.push_back(r);
-  }
-  return rows;
-}
+using freeflight::test::read_csv_rows;
+int run(const std::string& cmd, std::string& out) { return freeflight::test::run_command(cmd, out); }
 }  // namespace
 
 TEST(Decomposition, CavityAgreesAtOneTwoAndThreeRanks) {
@@ -53,8 +34,8 @@ TEST(Decomposition, CavityAgreesAtOneTwoAndThreeRanks) {
     const std::string cmd = std::string(FREEFLIGHT_MPIEXEC) + " -n " + std::to_string(ranks) + " " + common +
                             " --output " + out.string();
     ASSERT_EQ(run(cmd, log), 0) << cmd << "\n" << log;
-    u.push_back(read_csv(out / "lines" / "u_vertical.csv"));
-    v.push_back(read_csv(out / "lines" / "v_horizontal.csv"));
+    u.push_back(read_csv_rows(out / "lines" / "u_vertical.csv"));
+    v.push_back(read_csv_rows(out / "lines" / "v_horizontal.csv"));
   }
   for (int r = 1; r < 3; ++r) {
     double du = 0.0, dv = 0.0;

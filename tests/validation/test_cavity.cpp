@@ -13,29 +13,13 @@
 #include <sstream>
 #include <vector>
 
+#include "../support/process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-/// Columns of a CSV file, skipping '#' lines and the header (column `col`, 0-based).
-std::vector<std::vector<double>> read_numbers(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<double>> rows;
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header) {
-      header = false;
-      continue;
-    }
-    std::vector<double> row;
-    std::stringstream s(line);
-    for (std::string f; std::getline(s, f, ',');) row.push_back(std::stod(f));
-    rows.push_back(row);
-  }
-  return rows;
-}
+using freeflight::test::read_csv_rows;
 
 /// Linear interpolation of column `value` over column `x` of sampled rows.
 double sample(const std::vector<std::vector<double>>& rows, int x, int value, double at) {
@@ -49,13 +33,7 @@ double sample(const std::vector<std::vector<double>>& rows, int x, int value, do
 }
 
 int run(const std::string& args, std::string& output) {
-  const std::string cmd = std::string(FREEFLIGHT_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return -1;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe)) output += buf.data();
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return freeflight::test::run_command(std::string(FREEFLIGHT_BINARY) + " " + args, output);
 }
 
 }  // namespace
@@ -69,10 +47,10 @@ std::pair<double, double> cavity_rms(const std::string& case_file, const std::st
   EXPECT_EQ(code, 0) << log;
   EXPECT_NE(log.find("steady: converged"), std::string::npos) << log;
   const fs::path data = fs::path(FREEFLIGHT_SOURCE_DIR) / "tests" / "validation" / "data";
-  const auto ghia_u = read_numbers(data / "ghia1982_u_vertical_centreline.csv");    // y, u_re100, u_re1000
-  const auto ghia_v = read_numbers(data / "ghia1982_v_horizontal_centreline.csv");  // x, v_re100, v_re1000
-  const auto u_line = read_numbers(out / "lines" / "u_vertical.csv");               // s, x, y, z, p, u, v, w
-  const auto v_line = read_numbers(out / "lines" / "v_horizontal.csv");
+  const auto ghia_u = read_csv_rows(data / "ghia1982_u_vertical_centreline.csv");    // y, u_re100, u_re1000
+  const auto ghia_v = read_csv_rows(data / "ghia1982_v_horizontal_centreline.csv");  // x, v_re100, v_re1000
+  const auto u_line = read_csv_rows(out / "lines" / "u_vertical.csv");               // s, x, y, z, p, u, v, w
+  const auto v_line = read_csv_rows(out / "lines" / "v_horizontal.csv");
   EXPECT_EQ(ghia_u.size(), 17u);
   EXPECT_EQ(u_line.size(), 129u);
   double su = 0.0, sv = 0.0;
@@ -123,8 +101,8 @@ TEST(Cavity, SteadyProfilesBarelyDependOnBeta) {
                              std::to_string(n) + "," + std::to_string(n) + ",3]' --set 'grid.blocks[0].cartesian.extent_max=[1,1," +
                              std::to_string(2.0 / (n - 1)) + "]' --set flow.steady_tolerance=1e-7 --set flow.steady_max_iterations=400000";
     ASSERT_EQ(run(args, log), 0) << log;
-    u.push_back(read_numbers(out / "lines" / "u_vertical.csv"));
-    v.push_back(read_numbers(out / "lines" / "v_horizontal.csv"));
+    u.push_back(read_csv_rows(out / "lines" / "u_vertical.csv"));
+    v.push_back(read_csv_rows(out / "lines" / "v_horizontal.csv"));
   }
   double du = 0.0, dv = 0.0;
   for (std::size_t m = 0; m < u[0].size(); ++m) {

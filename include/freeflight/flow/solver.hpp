@@ -156,6 +156,9 @@ class BlockSolver {
   void compute_residual();
   void add_time_terms();
   IterationStats iterate();
+  /// One iteration with its norms relative to the first (`first`, set at it = 1); throws
+  /// core::DivergedError on a non-finite residual or a blow-up.
+  IterationStats measured_iteration(int it, double& first);
   void lusgs();
   bool active(int i, int j, int k) const { return m_active[m_block.index(i, j, k)] != 0; }
 

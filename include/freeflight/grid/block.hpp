@@ -106,6 +106,10 @@ class Block {
 /// copied from it: one rank's share of a decomposed block. `global` must have its metrics computed.
 Block cut(const Block& global, const std::array<int, 3>& begin, const std::array<int, 3>& end);
 
+/// The values of a block array (ghosts included) at the real points, i fastest, then j, then k: the
+/// order of output files.
+std::vector<double> real_points(const Block& b, const std::vector<double>& a);
+
 /// Central difference of `f` along direction `dir` at (i, j, k): (f[+1] - f[-1]) / 2, the operator
 /// of the metrics and of the identity check.
 double central_difference(const Block& b, const std::vector<double>& f, int dir, int i, int j, int k);
