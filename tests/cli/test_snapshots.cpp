@@ -53,20 +53,10 @@ int h5diff(const std::string& a, const std::string& b, const std::string& object
   return code;
 }
 
-/// The first column of a CSV written by freeflight (steps), '#' and header lines skipped.
+/// The first column of a CSV written by freeflight (the steps).
 std::vector<long> steps_of(const fs::path& csv) {
-  std::ifstream in(csv);
   std::vector<long> steps;
-  std::string line;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header) {
-      header = false;
-      continue;
-    }
-    steps.push_back(std::stol(line.substr(0, line.find(','))));
-  }
+  for (const auto& row : freeflight::test::read_csv_rows(csv)) steps.push_back(static_cast<long>(row.at(0)));
   return steps;
 }
 
@@ -256,12 +246,7 @@ TEST(Snapshots, TetheredSnapshotStartsFreeFlight) {
   ASSERT_EQ(steps.size(), 2401u);
   for (long n = 0; n <= 2400; ++n) EXPECT_EQ(steps[static_cast<std::size_t>(n)], n);
   // Falling from rest for one cycle: Z = -g t^2 / 2 with t = T = 1/218 s (no aerodynamic force).
-  std::ifstream in(free / "timeseries.csv");
-  std::string line, last;
-  while (std::getline(in, line)) last = line;
-  std::vector<double> row;
-  std::stringstream ss(last);
-  for (std::string f; std::getline(ss, f, ',');) row.push_back(f.empty() ? 0.0 : std::stod(f));
+  const std::vector<double> row = freeflight::test::read_csv_rows(free / "timeseries.csv").back();
   const double T = row[1] / row[2], t = T;
   EXPECT_NEAR(row[5], -0.5 * 9.80665 * t * t, 1e-12);
   // A restart of another case type is refused.
