@@ -63,7 +63,7 @@ add_dependencies(snapshot_tests freeflight)
 
 # Published data at stated tolerances, through the executable (label `validation`).
 freeflight_unit_test(validation_tests
-  SOURCES validation/test_cavity.cpp
+  SOURCES validation/test_cavity.cpp validation/test_moving.cpp
   LIBS freeflight::core
   LABELS validation)
 add_dependencies(validation_tests freeflight)

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
+
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
@@ -42,11 +45,12 @@ flow::FaceBc face_bc(const config::BoundaryConfig& b, const std::string& where) 
 /// lowest rank whose part (with one ghost cell towards its upper neighbours) holds it.
 class Sampler {
  public:
-  Sampler(const flow::BlockSolver& s, std::vector<flow::Vec3> points, const std::array<int, 3>& extra,
+  /// Located in `block` as it is at t = 0 (a moving block's probes follow it).
+  Sampler(const grid::Block& block, std::vector<flow::Vec3> points, const std::array<int, 3>& extra,
           const std::string& what)
       : m_points(std::move(points)), m_cells(m_points.size()), m_owner(m_points.size()) {
     for (std::size_t m = 0; m < m_points.size(); ++m) {
-      m_cells[m] = grid::locate(s.block(), m_points[m], extra);
+      m_cells[m] = grid::locate(block, m_points[m], extra);
       m_owner[m] = m_cells[m] ? -static_cast<double>(parallel::world_rank()) : -1e9;
     }
     parallel::max_all(m_owner.data(), static_cast<int>(m_owner.size()));
@@ -90,7 +94,7 @@ class Probes {
  public:
   /// `resume_after` >= 0: a restarted run, whose probes.csv keeps the rows up to that step (from this
   /// folder's file, or else from `earlier_dir`'s, the run that wrote the snapshot).
-  Probes(const config::CaseConfig& c, const flow::BlockSolver& s, const std::array<int, 3>& extra,
+  Probes(const config::CaseConfig& c, const grid::Block& s, const std::array<int, 3>& extra,
          const std::string& out_dir, std::int64_t resume_after, const std::string& earlier_dir)
       : m_c(c), m_dir(out_dir) {
     for (const auto& line : c.output.lines) {
@@ -201,6 +205,27 @@ void write_flow_snapshot(SnapshotSeries& series, const flow::BlockSolver& s, con
   core::logger().info("snapshot written: {} (step {}, t = {:.6g})", path, info.step, info.time);
 }
 
+/// The prescribed motion of a block at time t, relative to its position at t = 0: displacement
+/// d = V f(t) and rotation angle Omega f(t) about `center` (fixed axis), f = t, or sin(omega t)/omega when
+/// oscillating. x = R (x0 - c) + c + d, written as the solver's x = R x0 + p.
+flow::RigidMotion motion_at(const config::BlockMotion& m, double t) {
+  const flow::Vec3 V(m.velocity[0], m.velocity[1], m.velocity[2]),
+      W(m.angular_velocity[0], m.angular_velocity[1], m.angular_velocity[2]), c(m.center[0], m.center[1], m.center[2]);
+  const double om = m.angular_frequency;
+  const double f = om > 0 ? std::sin(om * t) / om : t, f1 = om > 0 ? std::cos(om * t) : 1.0,
+               f2 = om > 0 ? -om * std::sin(om * t) : 0.0;
+  const flow::Vec3 theta = W * f;
+  flow::RigidMotion r;
+  r.R = theta.norm() > 0 ? core::Mat3(Eigen::AngleAxisd(theta.norm(), theta.normalized())) : core::Mat3::Identity();
+  r.w = W * f1;
+  r.alpha = W * f2;
+  const flow::Vec3 Rc = r.R * c;
+  r.p = c + V * f - Rc;
+  r.v = V * f1 - r.w.cross(Rc);
+  r.a = V * f2 - r.alpha.cross(Rc) - r.w.cross(r.w.cross(Rc));
+  return r;
+}
+
 }  // namespace
 
 int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::vector<grid::Block>& blocks,
@@ -279,9 +304,11 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   const bool steady = c.time.mode == "steady";
   std::int64_t first_step = 0;
   std::string earlier_dir;
+  const config::BlockMotion* motion = bc.motion ? &*bc.motion : nullptr;
   if (!restart.empty()) {
     const io::SnapshotReader r(restart);
     check_restart(r, c, d, blocks_text);
+    if (motion) solver.set_motion(motion_at(*motion, r.info().time));
     const std::string g = "blocks/" + global.name();
     std::array<std::vector<double>, 4> current, previous;
     for (int v = 0; v < 4; ++v) {
@@ -294,6 +321,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     log.info("restart from {}: step {}, t = {:.6g}, written by {} on {} rank{}", restart, r.info().step, r.info().time,
              r.info().code_version, r.info().ranks, r.info().ranks == 1 ? "" : "s");
   } else {
+    if (motion) solver.set_motion(motion_at(*motion, c.time.start));
     if (fc.initial_condition == "taylor_green") {
       solver.set_state(
           [](const flow::Vec3& x) {
@@ -307,7 +335,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
                         c.time.start);
     }
   }
-  Probes probes(c, solver, extra, out_dir, restart.empty() ? -1 : first_step, earlier_dir);
+  Probes probes(c, local, extra, out_dir, restart.empty() ? -1 : first_step, earlier_dir);
   // The run's history, one row per step (or per 100 pseudo-time iterations in steady mode).
   std::unique_ptr<io::CsvWriter> history;
   if (parallel::world_rank() == 0) {
@@ -378,6 +406,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       flow::IterationStats st;
       try {
         core::PhaseTimers::Scope scope(timers, "flow");
+        if (motion) solver.set_motion(motion_at(*motion, t));
         st = solver.step(d.dt, t);
         solver.check_finite(fmt::format("step {}", n));
       } catch (const core::DivergedError& e) {

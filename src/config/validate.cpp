@@ -236,6 +236,13 @@ void check_grid(CaseConfig& c, Diagnostics& d) {
         }
       }
     }
+    if (b.motion && c.case_.type != "flow") {
+      d.error(path + ".motion", fmt::format("block '{}': a prescribed motion is for 'flow' cases (fliers move their "
+                                            "blocks with attached_to)", b.name));
+    }
+    if (b.motion && c.time.mode == "steady") {
+      d.error(path + ".motion", fmt::format("block '{}': a moving block needs time.mode unsteady", b.name));
+    }
     if (b.generator == "plot3d" && !b.plot3d) {
       d.error(path, fmt::format("block '{}' (generator plot3d) needs a 'plot3d:' section naming the file", b.name));
     }

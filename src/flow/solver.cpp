@@ -46,9 +46,6 @@ void BlockSolver::fill_ghost_band(std::vector<double>& a) const {
 }
 
 void BlockSolver::set_motion(const RigidMotion& m) {
-  if (m_coupling.decomposed) {
-    throw core::InputError("moving grids in a decomposed flow run are not implemented yet (run on one rank)");
-  }
   m_moving = true;
   const std::size_t N = m_block.size();
   const grid::Dims n = m_block.dims();
@@ -106,6 +103,9 @@ void BlockSolver::set_motion(const RigidMotion& m) {
         }
     fill_ghost_band(m_kt[d]);
   }
+  // A part of a decomposed block takes the grid terms of its halo ghosts from its neighbours, whose
+  // real points hold what a one-rank run computes there.
+  if (m_coupling.exchange) m_coupling.exchange({&m_kt[0], &m_kt[1], &m_kt[2]});
   // Face area vectors follow the rotation; the viscous coefficients are invariant.
   update_face_area_vectors();
 }

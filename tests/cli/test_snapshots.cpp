@@ -278,3 +278,19 @@ TEST(Snapshots, ADivergingRunExits3NamingStepBlockAndPointAndKeepsTheLastGoodSna
   EXPECT_EQ(slurp(snap(out, 4)), good);
   EXPECT_EQ(run(bin() + " " + c + " --set time.steps=8 --restart " + snap(out, 4)), 0);
 }
+
+TEST(Snapshots, ARestartOfAMovingBlockIsBitwiseIdentical) {
+  // The block's pose is a function of time: the restart puts it where the interrupted run had it.
+  const fs::path a = tmp("moving_full"), b = tmp("moving_split");
+  const std::string c = case_file("validation/stokes_plate.yaml") +
+                        " -q --set 'grid.blocks[0].boundaries.jmin={type: wall}'"
+                        " --set 'grid.blocks[0].motion={velocity: [1,0,0], angular_frequency: 1}'"
+                        " --set output.snapshots.every_steps=10";
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=20 --output " + a.string(), log), 0) << log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=10 --output " + b.string(), log), 0) << log;
+  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=20 --output " + b.string() + " --restart " + snap(b, 10), log), 0)
+      << log;
+  EXPECT_EQ(h5diff(snap(a, 20), snap(b, 20), "/blocks"), 0);
+  EXPECT_EQ(slurp(a / "probes.csv"), slurp(b / "probes.csv"));
+}

@@ -243,6 +243,26 @@ struct Plot3dGenerator {
 };
 
 /// One structured block of the grid system.
+/// A prescribed rigid motion of a block in a `flow` case: translation velocity and angular velocity
+/// about `center`, constant or oscillating as cos(angular_frequency t).
+struct BlockMotion {
+  Vec3 velocity{0.0, 0.0, 0.0};
+  Vec3 angular_velocity{0.0, 0.0, 0.0};
+  Vec3 center{0.0, 0.0, 0.0};
+  double angular_frequency = 0.0;
+
+  template <class V>
+  void fields(V& v) {
+    v("velocity", velocity, "u_ref", Rule::any(), "Translation velocity V (global axes).");
+    v("angular_velocity", angular_velocity, "1/t_ref", Rule::any(),
+      "Angular velocity Omega (global axes; radians per t_ref) about `center`.");
+    v("center", center, "L_ref", Rule::any(), "The point the block turns about, at t = 0.");
+    v("angular_frequency", angular_frequency, "1/t_ref", Rule::nonnegative(),
+      "0: constant V and Omega from t = 0; > 0: V cos(omega t) and Omega cos(omega t) (the block oscillates "
+      "about its t = 0 position, e.g. Stokes' plate as a moving grid).");
+  }
+};
+
 struct BlockConfig {
   std::string name;
   std::string generator;
@@ -254,6 +274,7 @@ struct BlockConfig {
   std::optional<WingGenerator> wing;
   std::optional<Plot3dGenerator> plot3d;
   BoundarySet boundaries;
+  std::optional<BlockMotion> motion;
 
   template <class V>
   void fields(V& v) {
@@ -270,6 +291,9 @@ struct BlockConfig {
     v("wing", wing, "", Rule::any(), "Parameters of the `wing` generator.");
     v("plot3d", plot3d, "", Rule::any(), "Parameters of the `plot3d` generator.");
     v("boundaries", boundaries, "", Rule::any(), "Boundary condition of each face.");
+    v("motion", motion, "", Rule::any(),
+      "`flow` cases: a prescribed rigid motion of the block (unset: fixed). Walls move with it; probes and lines "
+      "are located at the start and then follow the block.");
   }
 };
 

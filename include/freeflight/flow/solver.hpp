@@ -4,8 +4,8 @@
 // a BDF1 start, or pseudo-time only for steady problems), LU-SGS sweeps with local pseudo-time steps.
 // Every point carries an iblank; only field points are solved. Non-dimensional (rho = 1, nu = 1/Re).
 //
-// Status: one block, one rank, fixed grids. Boundary types wall, farfield, inlet, outlet, slip,
-// symmetry and periodic; overset and axis faces, moving grids and MPI decomposition come later
+// Status: one block (or one rank's part of it, through Coupling), fixed or in rigid motion. Boundary
+// types wall, farfield, inlet, outlet, slip, symmetry and periodic; overset and axis faces come later
 // (the constructor refuses what it cannot do).
 #pragma once
 
@@ -110,7 +110,8 @@ class BlockSolver {
   /// the pose of the next time level; call before step(). The grid terms are built so that the
   /// discrete geometric conservation law holds exactly: k_t = -v.S - w.T with
   /// T_d = 1/2 [delta_d2(r^2 delta_d1 x) - delta_d1(r^2 delta_d2 x)] ~ r x S_d, r = x - p, whose
-  /// divergence cancels term by term like the Thomas-Lombard metrics. One rank only in this version.
+  /// divergence cancels term by term like the Thomas-Lombard metrics. In a decomposed block the halo
+  /// ghosts' grid terms come from the neighbours (collective: every part calls it).
   void set_motion(const RigidMotion& m);
 
   /// Kinetic energy 1/2 sum |u|^2 V over the solved field points (each periodic seam point once).
