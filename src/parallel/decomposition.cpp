@@ -29,23 +29,27 @@ Decomposition decompose(const std::array<int, 3>& global, const std::array<bool,
     }
     d.dims[a] = dims[a];
   }
-  // Rank order: i fastest.
-  d.coords = {rank % dims[0], (rank / dims[0]) % dims[1], rank / (dims[0] * dims[1])};
+  // The MPI Cartesian topology of the rank grid (not periodic, ranks not reordered, so the halo
+  // messages keep using world ranks). MPI orders coordinates with the last fastest: the topology's
+  // axes are (k, j, i), which makes i the fastest-varying rank direction.
+  if (size > 1) {
+    int cart_dims[3] = {dims[2], dims[1], dims[0]}, periods[3] = {0, 0, 0}, c[3] = {0, 0, 0};
+    MPI_Comm cart = MPI_COMM_NULL;
+    MPI_Cart_create(MPI_COMM_WORLD, 3, cart_dims, periods, 0, &cart);
+    MPI_Cart_coords(cart, rank, 3, c);
+    d.coords = {c[2], c[1], c[0]};
+    for (int a = 0; a < 3; ++a) {
+      int lo = MPI_PROC_NULL, hi = MPI_PROC_NULL;
+      MPI_Cart_shift(cart, 2 - a, 1, &lo, &hi);
+      d.neighbour[2 * a] = lo == MPI_PROC_NULL ? -1 : lo;
+      d.neighbour[2 * a + 1] = hi == MPI_PROC_NULL ? -1 : hi;
+    }
+    MPI_Comm_free(&cart);
+  }
   for (int a = 0; a < 3; ++a) {
     const int base = global[a] / dims[a], extra = global[a] % dims[a], c = d.coords[a];
     d.begin[a] = c * base + std::min(c, extra);
     d.end[a] = d.begin[a] + base + (c < extra ? 1 : 0);
-    auto rank_of = [&](std::array<int, 3> cc) { return cc[0] + dims[0] * (cc[1] + dims[1] * cc[2]); };
-    if (c > 0) {
-      auto cc = d.coords;
-      cc[a] -= 1;
-      d.neighbour[2 * a] = rank_of(cc);
-    }
-    if (c < dims[a] - 1) {
-      auto cc = d.coords;
-      cc[a] += 1;
-      d.neighbour[2 * a + 1] = rank_of(cc);
-    }
   }
   return d;
 }

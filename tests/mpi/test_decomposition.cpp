@@ -1,5 +1,6 @@
-// The flow solver decomposed over 1, 2 and 3 ranks (MPI Cartesian split, two-layer halo exchange,
-// LU-SGS with lagged interface values): the converged cavity is the same to <= 1e-6.
+// The flow solver decomposed over 1, 2, 3 and 4 ranks (MPI Cartesian topology: 2x1, 3x1, 2x2 parts,
+// two-layer halo exchange, LU-SGS with lagged interface values): the converged cavity is the same to
+// <= 1e-6.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -20,14 +21,14 @@ using freeflight::test::read_csv_rows;
 int run(const std::string& cmd, std::string& out) { return freeflight::test::run_command(cmd, out); }
 }  // namespace
 
-TEST(Decomposition, CavityAgreesAtOneTwoAndThreeRanks) {
+TEST(Decomposition, CavityAgreesAtOneTwoThreeAndFourRanks) {
   const fs::path base = fs::path(FREEFLIGHT_TEST_TMP) / "mpi_cavity";
   const std::string common = std::string(FREEFLIGHT_BINARY) + " " + FREEFLIGHT_SOURCE_DIR +
                              "/cases/validation/cavity.yaml -q --set 'grid.blocks[0].dims=[21,21,3]'"
                              " --set 'grid.blocks[0].cartesian.extent_max=[1,1,0.1]' --set flow.steady_tolerance=1e-11"
                              " --set flow.steady_max_iterations=40000";
   std::vector<std::vector<std::vector<double>>> u, v;
-  for (int ranks : {1, 2, 3}) {
+  for (int ranks : {1, 2, 3, 4}) {
     const fs::path out = base / std::to_string(ranks);
     fs::remove_all(out);
     std::string log;
@@ -37,7 +38,7 @@ TEST(Decomposition, CavityAgreesAtOneTwoAndThreeRanks) {
     u.push_back(read_csv_rows(out / "lines" / "u_vertical.csv"));
     v.push_back(read_csv_rows(out / "lines" / "v_horizontal.csv"));
   }
-  for (int r = 1; r < 3; ++r) {
+  for (int r = 1; r < 4; ++r) {
     double du = 0.0, dv = 0.0;
     ASSERT_EQ(u[r].size(), u[0].size());
     for (std::size_t m = 0; m < u[0].size(); ++m) {

@@ -73,7 +73,8 @@ struct TimeConfig {
     v("end", end, "s", Rule::positive(),
       "Physical time at which the run ends (rigid_body and flow cases; fliers end with their last phase).");
     v("steps", steps, "", Rule::at_least(1),
-      "Run length in time steps; when given it overrides `end` and the phases' length.");
+      "Run length in time steps; when given it overrides `end` and the phases' length. Counted from `start`, "
+      "also after --restart: the step the run ends at, not the number of steps after the snapshot.");
   }
 };
 
@@ -510,7 +511,9 @@ struct SnapshotConfig {
 
   template <class V>
   void fields(V& v) {
-    v("every_steps", every_steps, "", Rule::nonnegative(), "Write a snapshot every this many steps (0: never).");
+    v("every_steps", every_steps, "", Rule::nonnegative(),
+      "Write a snapshot every this many steps and at the end (0: only on a stop signal, and at the end of a "
+      "steady run). docs/snapshots.md.");
     v("every_cycles", every_cycles, "", Rule::nonnegative(),
       "Flier cases: write a snapshot at the end of every this many cycles (0: never).");
     v("keep", keep, "", Rule::at_least(1), "Number of most recent snapshots kept on disk.");
