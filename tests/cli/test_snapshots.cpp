@@ -62,17 +62,27 @@ std::vector<long> steps_of(const fs::path& csv) {
 
 using freeflight::test::slurp;
 
+/// Runs `launcher case_args` for 20 steps into `full`, and for 10 steps, then restarted from the step-10
+/// snapshot to step 20, into `split` (the case must write a snapshot every 10 steps).
+void run_straight_and_split(const std::string& launcher, const std::string& case_args, const fs::path& full,
+                            const fs::path& split) {
+  std::string log;
+  ASSERT_EQ(run(launcher + " " + case_args + " --set time.steps=20 --output " + full.string(), log), 0) << log;
+  ASSERT_EQ(run(launcher + " " + case_args + " --set time.steps=10 --output " + split.string(), log), 0) << log;
+  ASSERT_EQ(run(launcher + " " + case_args + " --set time.steps=20 --output " + split.string() + " --restart " +
+                    snap(split, 10),
+                log),
+            0)
+      << log;
+}
+
 }  // namespace
 
 TEST(Snapshots, RestartIsBitwiseIdenticalOnOneRank) {
   // Taylor-Green (BDF2, so the restart needs both time levels): 20 steps, against 10 + restart + 10.
   const fs::path a = tmp("tg_full"), b = tmp("tg_split");
   const std::string c = case_file("validation/taylor_green.yaml") + " -q --set output.snapshots.every_steps=10";
-  std::string log;
-  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=20 --output " + a.string(), log), 0) << log;
-  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=10 --output " + b.string(), log), 0) << log;
-  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=20 --output " + b.string() + " --restart " + snap(b, 10), log), 0)
-      << log;
+  run_straight_and_split(bin(), c, a, b);
   EXPECT_EQ(h5diff(snap(a, 20), snap(b, 20), "/blocks"), 0);
   // The history continues in the same file: every step 0..20 once, the same numbers.
   std::vector<long> expected;
@@ -92,12 +102,9 @@ TEST(Snapshots, RestartIsBitwiseIdenticalOnTwoRanksAndAgreesFromOneRank) {
   const fs::path a = tmp("stokes_full2"), b = tmp("stokes_split2"), c1 = tmp("stokes_1rank"), d = tmp("stokes_1to2"),
                  ref = tmp("stokes_full1");
   const std::string c = case_file("validation/stokes_plate.yaml") + " -q --set output.snapshots.every_steps=10";
-  std::string log;
-  ASSERT_EQ(run(mpi(2) + " " + c + " --set time.steps=20 --output " + a.string(), log), 0) << log;
-  ASSERT_EQ(run(mpi(2) + " " + c + " --set time.steps=10 --output " + b.string(), log), 0) << log;
-  ASSERT_EQ(run(mpi(2) + " " + c + " --set time.steps=20 --output " + b.string() + " --restart " + snap(b, 10), log), 0)
-      << log;
+  run_straight_and_split(mpi(2), c, a, b);
   EXPECT_EQ(h5diff(snap(a, 20), snap(b, 20), "/blocks"), 0);
+  std::string log;
   EXPECT_EQ(steps_of(b / "probes.csv").size(), steps_of(a / "probes.csv").size());
   // A 1-rank snapshot continued on 2 ranks, against a 1-rank run of 20 steps: the partitions differ
   // only by the lagged interface values of LU-SGS, i.e. within the sub-iteration tolerance
@@ -286,11 +293,7 @@ TEST(Snapshots, ARestartOfAMovingBlockIsBitwiseIdentical) {
                         " -q --set 'grid.blocks[0].boundaries.jmin={type: wall}'"
                         " --set 'grid.blocks[0].motion={velocity: [1,0,0], angular_frequency: 1}'"
                         " --set output.snapshots.every_steps=10";
-  std::string log;
-  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=20 --output " + a.string(), log), 0) << log;
-  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=10 --output " + b.string(), log), 0) << log;
-  ASSERT_EQ(run(bin() + " " + c + " --set time.steps=20 --output " + b.string() + " --restart " + snap(b, 10), log), 0)
-      << log;
+  run_straight_and_split(bin(), c, a, b);
   EXPECT_EQ(h5diff(snap(a, 20), snap(b, 20), "/blocks"), 0);
   EXPECT_EQ(slurp(a / "probes.csv"), slurp(b / "probes.csv"));
 }
