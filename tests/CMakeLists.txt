@@ -42,6 +42,10 @@ freeflight_unit_test(unit_flow
   SOURCES unit/flow/test_flux.cpp unit/flow/test_solver.cpp
   LIBS freeflight::flow)
 
+freeflight_unit_test(unit_overset
+  SOURCES unit/overset/test_connectivity.cpp
+  LIBS freeflight::overset)
+
 freeflight_unit_test(unit_config
   SOURCES unit/config/test_loader.cpp unit/config/test_cases.cpp unit/config/test_derived.cpp
   LIBS freeflight::config)
@@ -63,7 +67,7 @@ add_dependencies(snapshot_tests freeflight)
 
 # Published data at stated tolerances, through the executable (label `validation`).
 freeflight_unit_test(validation_tests
-  SOURCES validation/test_cavity.cpp validation/test_moving.cpp
+  SOURCES validation/test_cavity.cpp validation/test_moving.cpp validation/test_overset.cpp
   LIBS freeflight::core
   LABELS validation)
 add_dependencies(validation_tests freeflight)

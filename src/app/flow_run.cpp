@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include "freeflight/core/error.hpp"
@@ -17,6 +18,7 @@
 #include "freeflight/io/snapshot.hpp"
 #include "freeflight/flow/solver.hpp"
 #include "freeflight/grid/locate.hpp"
+#include "freeflight/overset/connectivity.hpp"
 #include "freeflight/io/timeseries.hpp"
 #include "freeflight/parallel/decomposition.hpp"
 #include "freeflight/parallel/environment.hpp"
@@ -33,6 +35,8 @@ flow::FaceBc face_bc(const config::BoundaryConfig& b, const std::string& where) 
   else if (t == "outlet") f.type = flow::BcType::kOutlet;
   else if (t == "slip" || t == "symmetry") f.type = flow::BcType::kSlip;
   else if (t == "periodic") f.type = flow::BcType::kPeriodic;
+  else if (t == "overset") f.type = flow::BcType::kOverset;
+  else if (t == "axis") f.type = flow::BcType::kAxis;
   else
     throw core::InputError(fmt::format("{}: boundary type '{}' is not implemented yet in the flow solver", where, t));
   f.velocity = flow::Vec3(b.velocity[0], b.velocity[1], b.velocity[2]);
@@ -41,35 +45,38 @@ flow::FaceBc face_bc(const config::BoundaryConfig& b, const std::string& where) 
   return f;
 }
 
+overset::Face face_role(const std::string& type) {
+  if (type == "wall") return overset::Face::kWall;
+  if (type == "overset") return overset::Face::kOverset;
+  if (type == "axis") return overset::Face::kAxis;
+  return overset::Face::kOther;
+}
+
+using Solvers = std::vector<std::unique_ptr<flow::BlockSolver>>;
+
+/// Where a sample point takes its value: a cell of one block (this rank's part of it) and weights.
+using Locator = std::function<std::optional<std::pair<int, overset::Donor>>(const flow::Vec3&)>;
+
 /// Interpolation of the solution at fixed points. In a decomposed run each point is taken from the
 /// lowest rank whose part (with one ghost cell towards its upper neighbours) holds it.
 class Sampler {
  public:
-  /// Located in `block` as it is at t = 0 (a moving block's probes follow it).
-  Sampler(const grid::Block& block, std::vector<flow::Vec3> points, const std::array<int, 3>& extra,
-          const std::string& what)
-      : m_points(std::move(points)), m_cells(m_points.size()), m_owner(m_points.size()) {
-    for (std::size_t m = 0; m < m_points.size(); ++m) {
-      m_cells[m] = grid::locate(block, m_points[m], extra);
-      m_owner[m] = m_cells[m] ? -static_cast<double>(parallel::world_rank()) : -1e9;
-    }
-    parallel::max_all(m_owner.data(), static_cast<int>(m_owner.size()));
-    for (std::size_t m = 0; m < m_points.size(); ++m) {
-      if (m_owner[m] <= -1e9) {
-        throw core::InputError(fmt::format("{}: point ({}, {}, {}) lies outside the grid", what, m_points[m].x(),
-                                           m_points[m].y(), m_points[m].z()));
-      }
-    }
+  /// Located once (`relocate` false: where the locator's blocks are) or at every sample (the points
+  /// stay fixed in space while overset blocks move).
+  Sampler(const Locator& locate, std::vector<flow::Vec3> points, const std::string& what, bool relocate)
+      : m_points(std::move(points)), m_cells(m_points.size()), m_owner(m_points.size()), m_what(what) {
+    if (relocate) m_locate = locate;
+    place(locate);
   }
   /// (p, u, v, w) at every point, on every rank.
-  std::vector<flow::State> sample(const flow::BlockSolver& s) const {
+  std::vector<flow::State> sample(const Solvers& s) {
+    if (m_locate) place(m_locate);
     std::vector<double> values(4 * m_points.size(), 0.0);
     for (std::size_t m = 0; m < m_points.size(); ++m) {
       if (-m_owner[m] != parallel::world_rank() || !m_cells[m]) continue;
-      const auto& cp = *m_cells[m];
-      const auto w = cp.weights();
-      flow::State q = flow::State::Zero();
-      for (int k = 0; k < 8; ++k) q += w[k] * s.q(cp.cell[0] + (k & 1), cp.cell[1] + ((k >> 1) & 1), cp.cell[2] + ((k >> 2) & 1));
+      const auto& [b, donor] = *m_cells[m];
+      const flow::BlockSolver& bs = *s[static_cast<std::size_t>(b)];
+      const flow::State q = overset::interpolate(donor, [&](int i, int j, int k) { return bs.q(i, j, k); });
       for (int v = 0; v < 4; ++v) values[4 * m + v] = q[v];
     }
     parallel::sum_all(values.data(), static_cast<int>(values.size()));
@@ -80,10 +87,37 @@ class Sampler {
   const std::vector<flow::Vec3>& points() const { return m_points; }
 
  private:
+  void place(const Locator& locate) {
+    for (std::size_t m = 0; m < m_points.size(); ++m) {
+      m_cells[m] = locate(m_points[m]);
+      m_owner[m] = m_cells[m] ? -static_cast<double>(parallel::world_rank()) : -1e9;
+    }
+    parallel::max_all(m_owner.data(), static_cast<int>(m_owner.size()));
+    for (std::size_t m = 0; m < m_points.size(); ++m) {
+      if (m_owner[m] <= -1e9) {
+        throw core::InputError(fmt::format("{}: point ({}, {}, {}) lies outside the grid (or only in holes)", m_what,
+                                           m_points[m].x(), m_points[m].y(), m_points[m].z()));
+      }
+    }
+  }
   std::vector<flow::Vec3> m_points;
-  std::vector<std::optional<grid::CellPoint>> m_cells;
+  std::vector<std::optional<std::pair<int, overset::Donor>>> m_cells;
   std::vector<double> m_owner;
+  std::string m_what;
+  Locator m_locate;  ///< set: locate again at every sample
 };
+
+/// The locator of one block (or this rank's part, searched `extra` cells into the upper ghosts).
+Locator single_block_locator(const grid::Block& b, const std::array<int, 3>& extra) {
+  return [&b, extra](const flow::Vec3& x) -> std::optional<std::pair<int, overset::Donor>> {
+    const auto cp = grid::locate(b, x, extra);
+    if (!cp) return std::nullopt;
+    overset::Donor d;
+    d.weights = cp->weights();
+    for (int m = 0; m < 8; ++m) d.nodes[m] = {cp->cell[0] + (m & 1), cp->cell[1] + ((m >> 1) & 1), cp->cell[2] + ((m >> 2) & 1)};
+    return std::make_pair(0, d);
+  };
+}
 
 constexpr const char* kSampleUnits =
     "non-dimensional (reference length, velocity, density): s = distance along the line (0 for a point probe), "
@@ -94,19 +128,19 @@ class Probes {
  public:
   /// `resume_after` >= 0: a restarted run, whose probes.csv keeps the rows up to that step (from this
   /// folder's file, or else from `earlier_dir`'s, the run that wrote the snapshot).
-  Probes(const config::CaseConfig& c, const grid::Block& s, const std::array<int, 3>& extra,
-         const std::string& out_dir, std::int64_t resume_after, const std::string& earlier_dir)
+  Probes(const config::CaseConfig& c, const Locator& s, bool relocate, const std::string& out_dir,
+         std::int64_t resume_after, const std::string& earlier_dir)
       : m_c(c), m_dir(out_dir) {
     for (const auto& line : c.output.lines) {
       const flow::Vec3 a(line.start[0], line.start[1], line.start[2]), b(line.end[0], line.end[1], line.end[2]);
       std::vector<flow::Vec3> pts;
       for (std::int64_t m = 0; m < line.points; ++m) pts.push_back(a + (b - a) * (double(m) / double(line.points - 1)));
-      m_lines.emplace_back(s, pts, extra, fmt::format("output line '{}'", line.name));
+      m_lines.emplace_back(s, pts, fmt::format("output line '{}'", line.name), relocate);
     }
     std::vector<flow::Vec3> pts;
     for (const auto& p : c.output.probes) pts.emplace_back(p.point[0], p.point[1], p.point[2]);
     if (!pts.empty()) {
-      m_probes = std::make_unique<Sampler>(s, pts, extra, "output.probes");
+      m_probes = std::make_unique<Sampler>(s, pts, "output.probes", relocate);
       if (parallel::world_rank() == 0) {
         const std::string path = (std::filesystem::path(out_dir) / "probes.csv").string();
         const std::vector<std::string> columns{"step", "t", "probe", "s", "x", "y", "z", "p", "u", "v", "w"};
@@ -125,7 +159,7 @@ class Probes {
     if (m_probe_csv) m_probe_csv->flush();
   }
   /// Samples the probes (every call) and writes the lines as NAME.csv, or NAME_stepN.csv when `tag`.
-  void write(const flow::BlockSolver& s, std::int64_t step, double t, bool tag) {
+  void write(const Solvers& s, std::int64_t step, double t, bool tag) {
     const bool root = parallel::world_rank() == 0;
     if (m_probes) {
       const auto q = m_probes->sample(s);
@@ -168,42 +202,143 @@ using grid::real_points;
 constexpr const char* kVar[4] = {"p", "u", "v", "w"};
 constexpr const char* kVarUnits[4] = {"rho u_ref^2 (non-dimensional pressure)", "u_ref", "u_ref", "u_ref"};
 
-/// One snapshot of a flow run: the header, the block's coordinates, the solution at both time levels,
-/// iblank and the vorticity (for ParaView).
-void write_flow_snapshot(SnapshotSeries& series, const flow::BlockSolver& s, const io::Hyperslab& part,
+/// One snapshot of a flow run: the header, each block's coordinates, the solution at both time
+/// levels, iblank and the vorticity (for ParaView). `parts[b]`: this rank's hyperslab of block b.
+void write_flow_snapshot(SnapshotSeries& series, const Solvers& solvers, const std::vector<io::Hyperslab>& parts,
                          const io::SnapshotInfo& info, const std::string& blocks) {
   const std::string path = series.path(info.step);
+  std::vector<io::XdmfBlock> xdmf;
   {
     io::SnapshotWriter w(path);
     w.info(info);
     w.attribute("/", "blocks", blocks);
-    const grid::Block& b = s.block();
-    const std::string g = "blocks/" + b.name();
-    w.field(g, "x", part, real_points(b, b.x()), "L_ref");
-    w.field(g, "y", part, real_points(b, b.y()), "L_ref");
-    w.field(g, "z", part, real_points(b, b.z()), "L_ref");
-    for (int c = 0; c < 4; ++c) {
-      w.field(g, kVar[c], part, s.real_values(0, c), kVarUnits[c]);
-      w.field(g, std::string(kVar[c]) + "_previous", part, s.real_values(1, c), kVarUnits[c]);
+    for (std::size_t n = 0; n < solvers.size(); ++n) {
+      const flow::BlockSolver& s = *solvers[n];
+      const io::Hyperslab& part = parts[n];
+      const grid::Block& b = s.block();
+      const std::string g = "blocks/" + b.name();
+      w.field(g, "x", part, real_points(b, b.x()), "L_ref");
+      w.field(g, "y", part, real_points(b, b.y()), "L_ref");
+      w.field(g, "z", part, real_points(b, b.z()), "L_ref");
+      for (int c = 0; c < 4; ++c) {
+        w.field(g, kVar[c], part, s.real_values(0, c), kVarUnits[c]);
+        w.field(g, std::string(kVar[c]) + "_previous", part, s.real_values(1, c), kVarUnits[c]);
+      }
+      std::vector<std::int8_t> ib;
+      ib.reserve(part.size());
+      for (int k = 0; k < b.dims().nk; ++k)
+        for (int j = 0; j < b.dims().nj; ++j)
+          for (int i = 0; i < b.dims().ni; ++i) ib.push_back(s.iblank()[b.index(i, j, k)]);
+      w.field(g, "iblank", part, ib, "1 field point, 0 hole, -1 fringe receiver");
+      const auto vort = s.vorticity();
+      for (int c = 0; c < 3; ++c) w.field(g, fmt::format("vorticity_{}", "xyz"[c]), part, vort[c], "u_ref / L_ref");
+      io::XdmfBlock xb;
+      xb.name = b.name();
+      xb.dims = part.global;
+      xb.scalars = {"p", "iblank"};
+      xb.vectors = {{"velocity", {"u", "v", "w"}}, {"vorticity", {"vorticity_x", "vorticity_y", "vorticity_z"}}};
+      xdmf.push_back(xb);
     }
-    std::vector<std::int8_t> ib;
-    ib.reserve(part.size());
-    for (int k = 0; k < b.dims().nk; ++k)
-      for (int j = 0; j < b.dims().nj; ++j)
-        for (int i = 0; i < b.dims().ni; ++i) ib.push_back(s.iblank()[b.index(i, j, k)]);
-    w.field(g, "iblank", part, ib, "1 field point, 0 hole, -1 fringe receiver");
-    const auto vort = s.vorticity();
-    for (int c = 0; c < 3; ++c) w.field(g, fmt::format("vorticity_{}", "xyz"[c]), part, vort[c], "u_ref / L_ref");
     w.commit();
   }
-  io::XdmfBlock xb;
-  xb.name = s.block().name();
-  xb.dims = part.global;
-  xb.scalars = {"p", "iblank"};
-  xb.vectors = {{"velocity", {"u", "v", "w"}}, {"vorticity", {"vorticity_x", "vorticity_y", "vorticity_z"}}};
-  series.add(info.step, info.time, {xb});
+  series.add(info.step, info.time, xdmf);
   core::logger().info("snapshot written: {} (step {}, t = {:.6g})", path, info.step, info.time);
 }
+
+/// The overset coupling of several blocks on one rank: the connectivity of the blocks as they are
+/// now, and the fringe values it interpolates into each block's receivers.
+class OversetCoupling {
+ public:
+  OversetCoupling(const config::CaseConfig& c, std::size_t blocks) {
+    for (std::size_t n = 0; n < blocks; ++n) {
+      const auto& bs = c.grid->blocks[n].boundaries;
+      const config::BoundaryConfig* f[6] = {&bs.imin, &bs.imax, &bs.jmin, &bs.jmax, &bs.kmin, &bs.kmax};
+      overset::BlockView v;
+      for (int m = 0; m < 6; ++m) v.faces[static_cast<std::size_t>(m)] = face_role(f[m]->type);
+      m_views.push_back(v);
+    }
+  }
+  void attach(Solvers* s) { m_solvers = s; }
+  /// Connects the blocks where they are now and hands each solver its iblank; a hole the motion has
+  /// uncovered starts from its donor's values. Throws core::InputError when the system cannot be
+  /// connected, naming the first points. `when` names the moment ("at the start", "step 12").
+  void rebuild(const std::string& when) {
+    const bool first = m_conn.iblank.empty();
+    for (std::size_t n = 0; n < m_views.size(); ++n) m_views[n].block = &(*m_solvers)[n]->block();
+    overset::Options o;
+    if (!first) o.previous = &m_conn.iblank;
+    m_conn = overset::connect(m_views, o);
+    ++m_generation;
+    if (!m_conn.problems.empty()) {
+      std::string list;
+      for (std::size_t m = 0; m < std::min<std::size_t>(m_conn.problems.size(), 5); ++m) {
+        const auto& pr = m_conn.problems[m];
+        list += fmt::format("\n  block '{}' point ({}, {}, {}) (1-based): {}", m_views[static_cast<std::size_t>(pr.block)].block->name(),
+                            pr.point[0] + 1, pr.point[1] + 1, pr.point[2] + 1, pr.what);
+      }
+      throw core::InputError(fmt::format(
+          "the overset grids cannot be connected {} ({} points):{}\nthe blocks must overlap by a few cells of the coarser "
+          "block, and a component's outer faces must lie inside another block (docs/overset.md)",
+          when, m_conn.problems.size(), list));
+    }
+    for (std::size_t n = 0; n < m_views.size(); ++n) (*m_solvers)[n]->iblank() = m_conn.iblank[n];
+    for (const auto& r : m_conn.revived) {
+      const flow::BlockSolver& d = *(*m_solvers)[static_cast<std::size_t>(r.donor.block)];
+      (*m_solvers)[static_cast<std::size_t>(r.block)]->set_point_all_levels(
+          r.point[0], r.point[1], r.point[2], overset::interpolate(r.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
+    }
+    if (first) {
+      for (const auto& line : overset::summary(m_views, m_conn)) core::logger().info("overset: {}", line);
+    }
+  }
+  /// Sets block b's receivers from their donors' current values (Coupling::fringe).
+  void fill(std::size_t b, flow::BlockSolver& self) const {
+    if (m_conn.first.empty()) return;
+    for (std::size_t r = m_conn.first[b]; r < m_conn.first[b + 1]; ++r) {
+      const auto& rec = m_conn.receivers[r];
+      const flow::BlockSolver& d = *(*m_solvers)[static_cast<std::size_t>(rec.donor.block)];
+      self.set_point(rec.point[0], rec.point[1], rec.point[2],
+                     overset::interpolate(rec.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
+    }
+  }
+  /// Where a sample point is read: the finest cell without a hole corner of any block.
+  Locator locator() const {
+    // The cell finders of the blocks where they are, remade after each rebuild (the blocks moved).
+    struct Cache {
+      long generation = -1;
+      std::vector<overset::CellFinder> finders;
+    };
+    auto cache = std::make_shared<Cache>();
+    return [this, cache](const flow::Vec3& x) -> std::optional<std::pair<int, overset::Donor>> {
+      if (cache->generation != m_generation) {
+        cache->finders.clear();
+        for (const auto& v : m_views) cache->finders.emplace_back(v);
+        cache->generation = m_generation;
+      }
+      std::optional<std::pair<int, overset::Donor>> best;
+      for (std::size_t n = 0; n < m_views.size(); ++n) {
+        auto d = cache->finders[n].find(x);
+        if (!d) continue;
+        const grid::Block& b = *m_views[n].block;
+        bool hole = false;
+        double vol = 0.0;
+        for (const auto& q : d->nodes) {
+          hole = hole || m_conn.iblank[n][b.index(q[0], q[1], q[2])] == overset::kHole;
+          vol += b.volume(q[0], q[1], q[2]);
+        }
+        d->volume = vol / 8.0;
+        if (!hole && (!best || d->volume < best->second.volume)) best = std::make_pair(static_cast<int>(n), *d);
+      }
+      return best;
+    };
+  }
+
+ private:
+  std::vector<overset::BlockView> m_views;
+  overset::Connectivity m_conn;
+  long m_generation = 0;  ///< counts the rebuilds
+  Solvers* m_solvers = nullptr;
+};
 
 /// The prescribed motion of a block at time t, relative to its position at t = 0: displacement
 /// d = V f(t) and rotation angle Omega f(t) about `center` (fixed axis), f = t, or sin(omega t)/omega when
@@ -231,17 +366,26 @@ flow::RigidMotion motion_at(const config::BlockMotion& m, double t) {
 int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::vector<grid::Block>& blocks,
              const std::string& out_dir, const std::string& restart) {
   auto& log = core::logger();
-  if (blocks.size() != 1) {
-    throw core::InputError(fmt::format("this flow case has {} blocks: several blocks need the overset coupling, which "
-                                       "is not implemented yet (one block works)",
-                                       blocks.size()));
+  const std::size_t nblocks = blocks.size();
+  const bool overset_run = nblocks > 1;
+  if (overset_run && parallel::world_size() > 1) {
+    throw core::InputError(fmt::format("this flow case has {} overset blocks: overset runs work on one rank so far (the "
+                                       "parallel fringe exchange is not built yet); run it without mpirun or with -n 1",
+                                       nblocks));
   }
-  const config::BlockConfig& bc = c.grid->blocks[0];
-  const config::BoundaryConfig* faces[6] = {&bc.boundaries.imin, &bc.boundaries.imax, &bc.boundaries.jmin,
-                                            &bc.boundaries.jmax, &bc.boundaries.kmin, &bc.boundaries.kmax};
   const char* names[6] = {"imin", "imax", "jmin", "jmax", "kmin", "kmax"};
-  std::array<flow::FaceBc, 6> fbc;
-  for (int f = 0; f < 6; ++f) fbc[f] = face_bc(*faces[f], fmt::format("grid.blocks[0].boundaries.{}", names[f]));
+  std::vector<std::array<flow::FaceBc, 6>> fbc(nblocks);
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    const auto& bs = c.grid->blocks[b].boundaries;
+    const config::BoundaryConfig* faces[6] = {&bs.imin, &bs.imax, &bs.jmin, &bs.jmax, &bs.kmin, &bs.kmax};
+    for (int f = 0; f < 6; ++f) {
+      const std::string where = fmt::format("grid.blocks[{}].boundaries.{}", b, names[f]);
+      fbc[b][f] = face_bc(*faces[f], where);
+      if (!overset_run && fbc[b][f].type == flow::BcType::kOverset) {
+        throw core::InputError(fmt::format("{}: an overset face needs another block to take its values from", where));
+      }
+    }
+  }
   const config::FlowConfig& fc = *c.flow;
   flow::FlowParams p;
   p.beta = fc.beta;
@@ -255,87 +399,129 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   p.wall_pressure = fc.wall_pressure == "acceleration"    ? flow::WallPressure::kAcceleration
                     : fc.wall_pressure == "zero_gradient" ? flow::WallPressure::kZeroGradient
                                                           : flow::WallPressure::kExtrapolate;
-  // Decomposition over the ranks: the block is cut into parts along its non-periodic directions; the
-  // parts exchange two ghost layers and their norms; LU-SGS sweeps each part with lagged halo values.
-  const grid::Block& global = blocks[0];
-  grid::Block local = global;
-  std::array<flow::FaceBc, 6> local_bc = fbc;
-  flow::Coupling coupling;
-  std::array<int, 3> extra{0, 0, 0};
+  Solvers solvers;
+  std::vector<io::Hyperslab> parts(nblocks);
   std::unique_ptr<parallel::Halo> halo;
-  std::array<int, 3> part_begin{0, 0, 0};
-  if (parallel::world_size() > 1) {
-    const grid::Dims n = global.dims();
-    const std::array<bool, 3> splittable{fbc[0].type != flow::BcType::kPeriodic, fbc[2].type != flow::BcType::kPeriodic,
-                                         fbc[4].type != flow::BcType::kPeriodic};
-    const parallel::Decomposition dec = parallel::decompose({n.ni, n.nj, n.nk}, splittable, 4);
-    local = grid::cut(global, dec.begin, dec.end);
-    part_begin = {dec.begin[0], dec.begin[1], dec.begin[2]};
-    for (int f = 0; f < 6; ++f) {
-      if (dec.neighbour[f] >= 0) local_bc[f].type = flow::BcType::kHalo;
-      if (f % 2 == 1 && dec.neighbour[f] >= 0) extra[f / 2] = 1;
-    }
-    halo = std::make_unique<parallel::Halo>(
-        dec, std::array<int, 3>{local.dims().ni, local.dims().nj, local.dims().nk}, local.ghosts());
-    coupling.exchange = [h = halo.get()](const std::vector<std::vector<double>*>& a) { h->exchange(a); };
-    coupling.sum = parallel::sum_all;
-    coupling.max = parallel::max_all;
-    coupling.decomposed = true;
-    if (const auto ref = flow::BlockSolver::pressure_reference(n, fbc)) {
-      bool mine = true;
-      std::array<int, 3> l{};
-      for (int a = 0; a < 3; ++a) {
-        mine = mine && (*ref)[a] >= dec.begin[a] && (*ref)[a] < dec.end[a];
-        l[a] = (*ref)[a] - dec.begin[a];
+  std::unique_ptr<OversetCoupling> ov;
+  std::unique_ptr<grid::Block> initial_part;  ///< a single block as it is at t = 0: its probes follow it
+  Locator locate;
+  if (!overset_run) {
+    // Decomposition over the ranks: the block is cut into parts along its non-periodic directions; the
+    // parts exchange two ghost layers and their norms; LU-SGS sweeps each part with lagged halo values.
+    const grid::Block& global = blocks[0];
+    grid::Block local = global;
+    std::array<flow::FaceBc, 6> local_bc = fbc[0];
+    flow::Coupling coupling;
+    std::array<int, 3> extra{0, 0, 0};
+    std::array<int, 3> part_begin{0, 0, 0};
+    if (parallel::world_size() > 1) {
+      const grid::Dims n = global.dims();
+      const auto& f0 = fbc[0];
+      const std::array<bool, 3> splittable{f0[0].type != flow::BcType::kPeriodic, f0[2].type != flow::BcType::kPeriodic,
+                                           f0[4].type != flow::BcType::kPeriodic};
+      if (f0[2].type == flow::BcType::kAxis || f0[3].type == flow::BcType::kAxis) {
+        throw core::InputError("a block with an axis face cannot be split over ranks yet; run it on one rank");
       }
-      if (mine) coupling.pressure_reference = l;
+      const parallel::Decomposition dec = parallel::decompose({n.ni, n.nj, n.nk}, splittable, 4);
+      local = grid::cut(global, dec.begin, dec.end);
+      part_begin = {dec.begin[0], dec.begin[1], dec.begin[2]};
+      for (int f = 0; f < 6; ++f) {
+        if (dec.neighbour[f] >= 0) local_bc[f].type = flow::BcType::kHalo;
+        if (f % 2 == 1 && dec.neighbour[f] >= 0) extra[f / 2] = 1;
+      }
+      halo = std::make_unique<parallel::Halo>(
+          dec, std::array<int, 3>{local.dims().ni, local.dims().nj, local.dims().nk}, local.ghosts());
+      coupling.exchange = [h = halo.get()](const std::vector<std::vector<double>*>& a) { h->exchange(a); };
+      coupling.sum = parallel::sum_all;
+      coupling.max = parallel::max_all;
+      coupling.decomposed = true;
+      if (const auto ref = flow::BlockSolver::pressure_reference(n, fbc[0])) {
+        bool mine = true;
+        std::array<int, 3> l{};
+        for (int a = 0; a < 3; ++a) {
+          mine = mine && (*ref)[a] >= dec.begin[a] && (*ref)[a] < dec.end[a];
+          l[a] = (*ref)[a] - dec.begin[a];
+        }
+        if (mine) coupling.pressure_reference = l;
+      }
+      log.info("decomposition: {} x {} x {} ranks; this rank's part {} x {} x {} points", dec.dims[0], dec.dims[1],
+               dec.dims[2], local.dims().ni, local.dims().nj, local.dims().nk);
     }
-    log.info("decomposition: {} x {} x {} ranks; this rank's part {} x {} x {} points", dec.dims[0], dec.dims[1],
-             dec.dims[2], local.dims().ni, local.dims().nj, local.dims().nk);
+    solvers.push_back(std::make_unique<flow::BlockSolver>(local, local_bc, p, coupling));
+    initial_part = std::make_unique<grid::Block>(std::move(local));
+    const grid::Dims gn = global.dims();
+    parts[0].global = {gn.ni, gn.nj, gn.nk};
+    parts[0].count = {local.dims().ni, local.dims().nj, local.dims().nk};
+    parts[0].begin = part_begin;
+    locate = single_block_locator(*initial_part, extra);
+  } else {
+    ov = std::make_unique<OversetCoupling>(c, nblocks);
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      flow::Coupling coupling;
+      coupling.fringe = [o = ov.get(), b](flow::BlockSolver& self) { o->fill(b, self); };
+      solvers.push_back(std::make_unique<flow::BlockSolver>(blocks[b], fbc[b], p, coupling));
+      const grid::Dims gn = blocks[b].dims();
+      parts[b].global = parts[b].count = {gn.ni, gn.nj, gn.nk};
+    }
+    ov->attach(&solvers);
   }
-  flow::BlockSolver solver(local, local_bc, p, coupling);
   core::PhaseTimers timers;
-  const grid::Dims gn = global.dims();
-  io::Hyperslab part;
-  part.global = {gn.ni, gn.nj, gn.nk};
-  part.count = {local.dims().ni, local.dims().nj, local.dims().nk};
-  part.begin = part_begin;
-  const std::string blocks_text = block_list({global.name()}, {part.global});
+  std::vector<std::string> block_names;
+  std::vector<std::array<int, 3>> block_dims;
+  for (std::size_t b = 0; b < nblocks; ++b) block_names.push_back(blocks[b].name()), block_dims.push_back(parts[b].global);
+  const std::string blocks_text = block_list(block_names, block_dims);
   const bool steady = c.time.mode == "steady";
   std::int64_t first_step = 0;
   std::string earlier_dir;
-  const config::BlockMotion* motion = bc.motion ? &*bc.motion : nullptr;
+  std::vector<const config::BlockMotion*> motion(nblocks, nullptr);
+  bool moving = false;
+  for (std::size_t b = 0; b < nblocks; ++b)
+    if (c.grid->blocks[b].motion) motion[b] = &*c.grid->blocks[b].motion, moving = true;
+  // Moves the blocks to time t and, with overset blocks, connects them there.
+  auto place = [&](double t, const std::string& when) {
+    for (std::size_t b = 0; b < nblocks; ++b)
+      if (motion[b]) solvers[b]->set_motion(motion_at(*motion[b], t));
+    if (ov) ov->rebuild(when);
+  };
   if (!restart.empty()) {
     const io::SnapshotReader r(restart);
     check_restart(r, c, d, blocks_text);
-    if (motion) solver.set_motion(motion_at(*motion, r.info().time));
-    const std::string g = "blocks/" + global.name();
-    std::array<std::vector<double>, 4> current, previous;
-    for (int v = 0; v < 4; ++v) {
-      current[v] = r.field(g, kVar[v], part);
-      previous[v] = r.field(g, std::string(kVar[v]) + "_previous", part);
-    }
-    solver.restore(current, previous, r.info().time_levels, r.info().time);
+    place(r.info().time, "at the snapshot's time");
+    // Twice with overset blocks: the second pass interpolates the receivers from restored donors.
+    for (int pass = 0; pass < (ov ? 2 : 1); ++pass)
+      for (std::size_t b = 0; b < nblocks; ++b) {
+        const std::string g = "blocks/" + blocks[b].name();
+        std::array<std::vector<double>, 4> current, previous;
+        for (int v = 0; v < 4; ++v) {
+          current[v] = r.field(g, kVar[v], parts[b]);
+          previous[v] = r.field(g, std::string(kVar[v]) + "_previous", parts[b]);
+        }
+        solvers[b]->restore(current, previous, r.info().time_levels, r.info().time);
+      }
     first_step = steady ? 0 : r.info().step;
     earlier_dir = std::filesystem::path(restart).parent_path().parent_path().string();
     log.info("restart from {}: step {}, t = {:.6g}, written by {} on {} rank{}", restart, r.info().step, r.info().time,
              r.info().code_version, r.info().ranks, r.info().ranks == 1 ? "" : "s");
   } else {
-    if (motion) solver.set_motion(motion_at(*motion, c.time.start));
-    if (fc.initial_condition == "taylor_green") {
-      solver.set_state(
-          [](const flow::Vec3& x) {
-            return flow::State(0.25 * (std::cos(2 * x.x()) + std::cos(2 * x.y())), std::sin(x.x()) * std::cos(x.y()),
-                               -std::cos(x.x()) * std::sin(x.y()), 0.0);
-          },
-          c.time.start);
-    } else {
-      solver.initialize(flow::State(fc.initial_pressure, fc.initial_velocity[0], fc.initial_velocity[1],
+    place(c.time.start, "at the start");
+    for (int pass = 0; pass < (ov ? 2 : 1); ++pass)
+      for (auto& s : solvers) {
+        if (fc.initial_condition == "taylor_green") {
+          s->set_state(
+              [](const flow::Vec3& x) {
+                return flow::State(0.25 * (std::cos(2 * x.x()) + std::cos(2 * x.y())), std::sin(x.x()) * std::cos(x.y()),
+                                   -std::cos(x.x()) * std::sin(x.y()), 0.0);
+              },
+              c.time.start);
+        } else {
+          s->initialize(flow::State(fc.initial_pressure, fc.initial_velocity[0], fc.initial_velocity[1],
                                     fc.initial_velocity[2]),
                         c.time.start);
-    }
+        }
+      }
   }
-  Probes probes(c, local, extra, out_dir, restart.empty() ? -1 : first_step, earlier_dir);
+  if (ov) locate = ov->locator();
+  Probes probes(c, locate, ov != nullptr, out_dir, restart.empty() ? -1 : first_step, earlier_dir);
   // The run's history, one row per step (or per 100 pseudo-time iterations in steady mode).
   std::unique_ptr<io::CsvWriter> history;
   if (parallel::world_rank() == 0) {
@@ -344,19 +530,42 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
                                            "res_p", "res_u", "res_v", "res_w", "max_div"};
     const std::string units =
         "freeflight flow history, non-dimensional: t [t_ref]; kinetic_energy = 1/2 sum |u|^2 V over the solved points "
-        "[rho u_ref^2 L_ref^3]; subiterations (steady: iterations); relative_residual = L2 of the residual over its "
-        "first value in the step; res_* RMS of R/V per equation; max_div = max |div u| [u_ref/L_ref]";
+        "[rho u_ref^2 L_ref^3] (overset blocks: summed over the blocks, their overlaps counted in each); subiterations "
+        "(steady: iterations); relative_residual = L2 of the residual over its first value in the step (overset: the "
+        "largest over the blocks); res_* RMS of R/V per equation and max_div = max |div u| [u_ref/L_ref] (overset: the "
+        "largest over the blocks)";
     history = restart.empty() ? std::make_unique<io::CsvWriter>(path, columns, units)
                               : std::make_unique<io::CsvWriter>(
                                     path, columns, units, first_step,
                                     (std::filesystem::path(earlier_dir) / "flow_history.csv").string());
   }
   auto history_row = [&](std::int64_t step, double t, const flow::IterationStats& st) {
-    double ke = solver.kinetic_energy();
+    double ke = 0.0;
+    for (const auto& s : solvers) ke += s->kinetic_energy();
     parallel::sum_all(&ke, 1);
     if (!history) return;
     history->row({double(step), t, ke, double(st.iterations), st.relative_residual, st.residual[0], st.residual[1],
                   st.residual[2], st.residual[3], st.max_divergence});
+  };
+  // One pseudo-time iteration of every block (overset: block after block, each reading its donors'
+  // latest values), their norms combined: the largest per quantity.
+  auto iterate_all = [&](int it, std::vector<double>& first, bool& all_converged, double tolerance) {
+    flow::IterationStats all;
+    all_converged = true;
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      const flow::IterationStats st = solvers[b]->subiteration(it, first[b]);
+      const bool conv = tolerance > 0 ? st.relative_residual < tolerance : solvers[b]->converged(st);
+      all_converged = all_converged && conv;
+      for (int v = 0; v < 4; ++v) all.residual[v] = std::max(all.residual[v], st.residual[v]);
+      all.relative_residual = std::max(all.relative_residual, st.relative_residual);
+      if (b == 0 || st.max_divergence > all.max_divergence) all.max_divergence = st.max_divergence, all.worst = st.worst;
+    }
+    all.iterations = it;
+    all.converged = all_converged;
+    return all;
+  };
+  auto check_finite = [&](const std::string& when) {
+    for (const auto& s : solvers) s->check_finite(when);
   };
   if (restart.empty() && !steady) history_row(0, c.time.start, flow::IterationStats{});
   const std::int64_t every = c.output.sample_every_steps;
@@ -366,8 +575,8 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   auto snapshot = [&](std::int64_t step, double t) {
     last_snapshot = series.path(step);
     core::PhaseTimers::Scope scope(timers, "snapshots");
-    write_flow_snapshot(series, solver, part, snapshot_info(c, step, t, steady ? 0.0 : d.dt, 0.0, "", solver.time_levels()),
-                        blocks_text);
+    write_flow_snapshot(series, solvers, parts,
+                        snapshot_info(c, step, t, steady ? 0.0 : d.dt, 0.0, "", solvers[0]->time_levels()), blocks_text);
   };
   const double wall0 = core::wall_seconds();
   int stopped = 0;  // the stop signal that ended the run early, if any
@@ -379,19 +588,26 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     flow::IterationStats st;
     {
       core::PhaseTimers::Scope scope(timers, "flow");
-      st = solver.solve_steady(max_it, fc.steady_tolerance, 100, [&](const flow::IterationStats& s) {
-        core::KeyValueLine line;
-        line.add("it", static_cast<std::int64_t>(s.iterations)).add("rel_res", s.relative_residual, "{:.3e}");
-        for (int v = 0; v < 4; ++v) line.add(fmt::format("res_{}", kVar[v]), s.residual[v], "{:.3e}");
-        line.add("div", s.max_divergence, "{:.3e}");
-        log.info("{}", line.str());
-        if (auto pr = progress.update(s.iterations, core::wall_seconds() - wall0)) log.info("{}", *pr);
-        history_row(s.iterations, c.time.start, s);
-        stopped = parallel::max_over_ranks(core::stop_signal());
-        return stopped == 0;
-      });
+      for (auto& s : solvers) s->begin_steady();
+      std::vector<double> first(nblocks, 0.0);
+      for (int it = 1; it <= max_it; ++it) {
+        bool conv = false;
+        st = iterate_all(it, first, conv, fc.steady_tolerance);
+        if (it % 100 == 0 || conv) {
+          core::KeyValueLine line;
+          line.add("it", static_cast<std::int64_t>(st.iterations)).add("rel_res", st.relative_residual, "{:.3e}");
+          for (int v = 0; v < 4; ++v) line.add(fmt::format("res_{}", kVar[v]), st.residual[v], "{:.3e}");
+          line.add("div", st.max_divergence, "{:.3e}");
+          log.info("{}", line.str());
+          if (auto pr = progress.update(st.iterations, core::wall_seconds() - wall0)) log.info("{}", *pr);
+          history_row(st.iterations, c.time.start, st);
+          stopped = parallel::max_over_ranks(core::stop_signal());
+          if (stopped) break;
+        }
+        if (conv) break;
+      }
     }
-    solver.check_finite(fmt::format("iteration {}", st.iterations));
+    check_finite(fmt::format("iteration {}", st.iterations));
     log.info("steady: {} after {} iterations, relative residual {:.3e}, max |div u| {:.3e} at ({}, {}, {})",
              st.converged ? "converged" : (stopped ? "stopped by a signal" : "NOT converged (iteration limit)"),
              st.iterations, st.relative_residual, st.max_divergence, st.worst[0] + 1, st.worst[1] + 1, st.worst[2] + 1);
@@ -406,9 +622,16 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       flow::IterationStats st;
       try {
         core::PhaseTimers::Scope scope(timers, "flow");
-        if (motion) solver.set_motion(motion_at(*motion, t));
-        st = solver.step(d.dt, t);
-        solver.check_finite(fmt::format("step {}", n));
+        if (moving) place(t, fmt::format("at step {} (t = {:.6g})", n, t));
+        for (auto& s : solvers) s->begin_step(d.dt, t);
+        std::vector<double> first(nblocks, 0.0);
+        for (int it = 1; it <= p.max_subiterations; ++it) {
+          bool conv = false;
+          st = iterate_all(it, first, conv, 0.0);
+          if (conv) break;
+        }
+        for (auto& s : solvers) s->end_step();
+        check_finite(fmt::format("step {}", n));
       } catch (const core::DivergedError& e) {
         throw core::DivergedError(fmt::format("step {} (t = {:.6g}): {}{}", n, t, e.what(),
                                               last_snapshot.empty() ? std::string()
@@ -422,7 +645,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       line.add("dt_wall", core::wall_seconds() - w0, "{:.3f}");
       log.info("{}", line.str());
       history_row(n, t, st);
-      if (every > 0 && n % every == 0 && n != d.steps) probes.write(solver, n, t, true);
+      if (every > 0 && n % every == 0 && n != d.steps) probes.write(solvers, n, t, true);
       stopped = parallel::max_over_ranks(core::stop_signal());
       if (stopped || (snap_every > 0 && (n % snap_every == 0 || n == d.steps))) snapshot(n, t);
       if (stopped) {
@@ -440,8 +663,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   if (history) history->flush();
   {
     core::PhaseTimers::Scope scope(timers, "output");
-    const bool steady = c.time.mode == "steady";
-    probes.write(solver, steady ? 0 : d.steps, steady ? c.time.start : c.time.start + d.steps * d.dt, false);
+    probes.write(solvers, steady ? 0 : d.steps, steady ? c.time.start : c.time.start + d.steps * d.dt, false);
   }
   const double wall = core::wall_seconds() - wall0;
   log.info("done in {:.2f} s wall", wall);

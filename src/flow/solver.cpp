@@ -10,6 +10,10 @@
 namespace freeflight::flow {
 namespace {
 
+/// Sign of the metric S_d (and of the grid term of direction d) of an axis ghost relative to its
+/// source point: the terms with one eta difference change sign (S_xi, S_zeta; and 1/J, -1).
+constexpr double kAxisSign[3] = {-1.0, 1.0, -1.0};
+
 constexpr int kStep[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 /// A residual this many times its first value in a step (or a steady run) is a blow-up.
 constexpr double kBlowUp = 1e8;
@@ -43,6 +47,22 @@ void BlockSolver::fill_ghost_band(std::vector<double>& a) const {
           src[d] = m_periodic[d] ? (c < 0 ? c + ext[d] - 1 : c - ext[d] + 1) : (c < 0 ? 0 : ext[d] - 1);
           a[m_block.index(i, j, k)] = a[m_block.index(src[0], src[1], src[2])];
         }
+}
+
+void BlockSolver::mirror_axis_ghosts(std::vector<double>& a, double sign) const {
+  const grid::Dims n = m_block.dims();
+  const int g = m_block.ghosts(), P = n.ni - 1, h = P / 2;
+  for (int f = 2; f < 4; ++f) {
+    if (m_faces[f].type != BcType::kAxis) continue;
+    const bool high = f == 3;
+    for (int k = -g; k < n.nk + g; ++k)
+      for (int i = -g; i < n.ni + g; ++i)
+        for (int m = 1; m <= g; ++m) {
+          const int src_i = (((i + h) % P) + P) % P;
+          const int gj = high ? n.nj - 1 + m : -m, sj = high ? n.nj - m : m - 1;
+          a[m_block.index(i, gj, k)] = sign * a[m_block.index(src_i, sj, k)];
+        }
+  }
 }
 
 void BlockSolver::set_motion(const RigidMotion& m) {
@@ -102,6 +122,7 @@ void BlockSolver::set_motion(const RigidMotion& m) {
           m_kt[d][q] = -m.v.dot(S) - m.w.dot(T);
         }
     fill_ghost_band(m_kt[d]);
+    mirror_axis_ghosts(m_kt[d], kAxisSign[d]);
   }
   // A part of a decomposed block takes the grid terms of its halo ghosts from its neighbours, whose
   // real points hold what a one-rank run computes there.
@@ -129,7 +150,7 @@ void BlockSolver::update_face_area_vectors() {
 std::optional<std::array<int, 3>> BlockSolver::pressure_reference(const grid::Dims& n,
                                                                   const std::array<FaceBc, 6>& faces) {
   for (const auto& f : faces)
-    if (f.type == BcType::kFarfield || f.type == BcType::kOutlet) return std::nullopt;
+    if (f.type == BcType::kFarfield || f.type == BcType::kOutlet || f.type == BcType::kOverset) return std::nullopt;
   const int ext[3] = {n.ni, n.nj, n.nk};
   for (int f = 0; f < 6; ++f) {
     if (faces[f].type == BcType::kPeriodic) continue;
@@ -170,10 +191,24 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
   // its periodic partner or of the nearest real point, so face fluxes next to boundaries have metrics.
   const grid::Dims n = m_block.dims();
   const int g = m_block.ghosts(), ext[3] = {n.ni, n.nj, n.nk};
+  for (int f = 0; f < 6; ++f) {
+    if (faces[f].type != BcType::kAxis) continue;
+    if (f / 2 != 1 || !m_periodic[0] || n.ni % 2 == 0) {
+      throw core::InputError(fmt::format("block '{}': an axis face must be jmin or jmax of a block periodic in i with an "
+                                         "odd number of points in i (the seam stored twice)",
+                                         block.name()));
+    }
+  }
   auto fill = [this](std::vector<double>& a) { fill_ghost_band(a); };
   fill(m_vol);
   for (auto& dir : m_S)
     for (auto& a : dir) fill(a);
+  // Across an axis the ghosts are the real points half a turn round, met with eta reversed: their
+  // metrics are those points' with the signs that reversal gives (exact for the discrete metrics, so
+  // the metric identity holds at the first row; the face on the axis has zero area).
+  mirror_axis_ghosts(m_vol, -1.0);
+  for (int d = 0; d < 3; ++d)
+    for (auto& a : m_S[d]) mirror_axis_ghosts(a, kAxisSign[d]);
   // Face metrics between p and p + e_d, stored at p: the mean area vector and the viscous
   // coefficients nu S_d.S_e / V (invariant under rigid motion: computed once).
   for (int d = 0; d < 3; ++d) m_face_S[d] = {std::vector<double>(N, 0.0), std::vector<double>(N, 0.0), std::vector<double>(N, 0.0)};
@@ -190,7 +225,9 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
           const double vol = 0.5 * (m_vol[p0] + m_vol[p1]);
           for (int e = 0; e < 3; ++e) {
             const Vec3 Se = 0.5 * Vec3(m_S[e][0][p0] + m_S[e][0][p1], m_S[e][1][p0] + m_S[e][1][p1], m_S[e][2][p0] + m_S[e][2][p1]);
-            m_face_g[d][e][p0] = vol > 0 ? m_p.nu * Sd.dot(Se) / vol : 0.0;
+            const bool on_axis = d == 1 && ((j == -1 && faces[2].type == BcType::kAxis) ||
+                                            (j == n.nj - 1 && faces[3].type == BcType::kAxis));
+            m_face_g[d][e][p0] = vol > 0 && !on_axis ? m_p.nu * Sd.dot(Se) / vol : 0.0;
           }
         }
   }
@@ -215,7 +252,9 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
           if (m_periodic[d]) {
             on = on && idx[d] < ext[d] - 1;
           } else {
-            const bool lo_halo = faces[2 * d].type == BcType::kHalo, hi_halo = faces[2 * d + 1].type == BcType::kHalo;
+            // Halo and axis face planes are interior points; the other face planes take the condition.
+            auto interior = [](BcType t) { return t == BcType::kHalo || t == BcType::kAxis; };
+            const bool lo_halo = interior(faces[2 * d].type), hi_halo = interior(faces[2 * d + 1].type);
             on = on && (idx[d] > 0 || lo_halo) && (idx[d] < ext[d] - 1 || hi_halo);
           }
         }
@@ -226,6 +265,11 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
 void BlockSolver::set_point(int i, int j, int k, const State& q) {
   const std::size_t n = m_block.index(i, j, k);
   for (int c = 0; c < 4; ++c) m_q[c][n] = q[c];
+}
+
+void BlockSolver::set_point_all_levels(int i, int j, int k, const State& q) {
+  const std::size_t n = m_block.index(i, j, k);
+  for (int c = 0; c < 4; ++c) m_q[c][n] = m_qn[c][n] = m_qnm1[c][n] = q[c];
 }
 
 void BlockSolver::exchange_q_and_fringes() {
@@ -299,6 +343,19 @@ void BlockSolver::apply_bcs(double t) {
     const bool high = f % 2 == 1;
     const int na = ext[(d + 1) % 3], nb = ext[(d + 2) % 3];
     const FaceBc& bc = m_faces[f];
+    if (bc.type == BcType::kAxis) {
+      // Ghost row m beyond the face is real row m - 1 half a turn round (the grid line through the axis).
+      const int P = n.ni - 1, h = P / 2;
+      for (int kk = -g; kk < n.nk + g; ++kk)
+        for (int i = -g; i < n.ni + g; ++i)
+          for (int m = 1; m <= g; ++m) {
+            const int src_i = (((i + h) % P) + P) % P;
+            const int gj = high ? n.nj - 1 + m : -m, sj = high ? n.nj - m : m - 1;
+            const std::size_t gh = m_block.index(i, gj, kk), src = m_block.index(src_i, sj, kk);
+            for (int c = 0; c < 4; ++c) m_q[c][gh] = m_q[c][src];
+          }
+      continue;
+    }
     const double osc = bc.angular_frequency > 0 ? std::cos(bc.angular_frequency * t) : 1.0;
     const Vec3 vel = bc.velocity * osc;
     for (int b = -g; b < nb + g; ++b)
@@ -361,8 +418,10 @@ void BlockSolver::apply_bcs(double t) {
             m_q[0][nb0] = m_q[0][nb1];
             break;
           }
+          case BcType::kOverset:  // the face plane holds interpolated values
           case BcType::kPeriodic:
           case BcType::kHalo:
+          case BcType::kAxis:
             break;
         }
         // Ghost layers: reflect the interior about the boundary value (Dirichlet) or copy (zero gradient).
@@ -593,7 +652,7 @@ IterationStats BlockSolver::measured_iteration(int it, double& first) {
 
 IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, int every,
                                          const std::function<bool(const IterationStats&)>& monitor) {
-  m_dt = 0.0;
+  begin_steady();
   IterationStats st;
   double first = 0.0;
   for (int it = 1; it <= max_iterations; ++it) {
@@ -605,20 +664,30 @@ IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, i
   return st;
 }
 
-IterationStats BlockSolver::step(double dt, double t_new) {
+void BlockSolver::begin_step(double dt, double t_new) {
   m_dt = dt;
   m_t = t_new;
   apply_bcs(t_new);  // boundary values of the new time level
+}
+
+void BlockSolver::begin_steady() { m_dt = 0.0; }
+
+void BlockSolver::end_step() {
+  m_qnm1 = m_qn;
+  m_qn = m_q;
+  m_levels = std::min(m_levels + 1, 2);
+}
+
+IterationStats BlockSolver::step(double dt, double t_new) {
+  begin_step(dt, t_new);
   IterationStats st;
   double first = 0.0;
   for (int it = 1; it <= m_p.max_subiterations; ++it) {
     st = measured_iteration(it, first);
-    st.converged = st.relative_residual < m_p.residual_drop && st.max_divergence < m_p.divergence_tolerance;
+    st.converged = converged(st);
     if (st.converged) break;
   }
-  m_qnm1 = m_qn;
-  m_qn = m_q;
-  m_levels = std::min(m_levels + 1, 2);
+  end_step();
   return st;
 }
 

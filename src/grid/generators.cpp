@@ -128,12 +128,15 @@ Block make_tube_grid(const std::string& name, Dims dims, int ghosts, const TubeS
     Block b(name, dims, ghosts);
     b.periodic()[0] = true;
     for (int j = -ghosts; j < dims.nj + ghosts; ++j) {
-      // Nodes half a cell off the closed ends; ghosts beyond an end mirror across it.
-      const double eta = kPi * (j + 0.5) / dims.nj;
+      // Nodes half a cell off the closed ends; a ghost row beyond an end is the real row as far
+      // inside it, half a turn round: the grid line continues through the axis.
+      const int jr = j < 0 ? -j - 1 : (j >= dims.nj ? 2 * dims.nj - 1 - j : j);
+      const double turn = jr == j ? 0.0 : kPi;
+      const double eta = kPi * (jr + 0.5) / dims.nj;
       const double s = std::clamp(0.5 * (1.0 - std::cos(eta)), 0.0, 1.0);
       const TubeSection q = shape(s);
       for (int i = -ghosts; i < dims.ni + ghosts; ++i) {
-        const double th = orientation * 2.0 * kPi * i / (dims.ni - 1);
+        const double th = orientation * 2.0 * kPi * i / (dims.ni - 1) + turn;
         for (int k = -ghosts; k < dims.nk + ghosts; ++k) {
           const double dk = dist(k);
           const Vec3 p = q.c + (q.rn + dk * std::sin(eta)) * std::cos(th) * q.n +

@@ -4,9 +4,10 @@
 // a BDF1 start, or pseudo-time only for steady problems), LU-SGS sweeps with local pseudo-time steps.
 // Every point carries an iblank; only field points are solved. Non-dimensional (rho = 1, nu = 1/Re).
 //
-// Status: one block (or one rank's part of it, through Coupling), fixed or in rigid motion. Boundary
-// types wall, farfield, inlet, outlet, slip, symmetry and periodic; overset and axis faces come later
-// (the constructor refuses what it cannot do).
+// Status: one block (or one rank's part of it, through Coupling), fixed or in rigid motion; several
+// blocks coupled by the overset module through Coupling::fringe, stepped together by the caller
+// (begin_step, subiteration, end_step). Boundary types wall, farfield, inlet, outlet, slip, symmetry,
+// periodic, overset and axis (the constructor refuses what it cannot do).
 #pragma once
 
 #include <array>
@@ -21,8 +22,11 @@
 
 namespace freeflight::flow {
 
-/// Boundary types of a block face.
-enum class BcType { kWall, kFarfield, kInlet, kOutlet, kSlip, kPeriodic, kHalo };
+/// Boundary types of a block face. kOverset: the face plane (and the receiver layers the overset
+/// coupling marks inside it) takes interpolated values, its ghosts copy the face. kAxis (jmin or jmax
+/// of an O-grid, i periodic with an odd point count): the grid lines meet half a cell beyond the face
+/// plane, which is solved; the ghosts are the points half a turn round in i.
+enum class BcType { kWall, kFarfield, kInlet, kOutlet, kSlip, kPeriodic, kHalo, kOverset, kAxis };
 
 /// One face's condition (non-dimensional values).
 struct FaceBc {
@@ -127,10 +131,24 @@ class BlockSolver {
   /// residual_drop and max |div u| < divergence_tolerance, or max_subiterations.
   IterationStats step(double dt, double t_new);
 
+  /// The parts of step() for blocks stepped together (overset): begin_step sets the new time level's
+  /// boundary values; subiteration(it, first) is one pseudo-time iteration (it from 1; `first` keeps
+  /// the step's first norm) with its norms, throwing core::DivergedError like step(); converged()
+  /// applies step()'s test; end_step shifts the time levels. begin_steady() starts pseudo-time only.
+  void begin_step(double dt, double t_new);
+  void begin_steady();
+  IterationStats subiteration(int it, double& first) { return measured_iteration(it, first); }
+  bool converged(const IterationStats& s) const {
+    return s.relative_residual < m_p.residual_drop && s.max_divergence < m_p.divergence_tolerance;
+  }
+  void end_step();
+
   /// Primitive state at a point.
   State q(int i, int j, int k) const;
   /// Sets the state at a point of the current level (fringe receivers, from Coupling::fringe).
   void set_point(int i, int j, int k, const State& q);
+  /// Sets the state at a point at every time level: a hole point the moving grids have uncovered.
+  void set_point_all_levels(int i, int j, int k, const State& q);
   const grid::Block& block() const { return m_block; }
   std::vector<std::int8_t>& iblank() { return m_iblank; }
   const std::vector<std::int8_t>& iblank() const { return m_iblank; }
@@ -182,6 +200,7 @@ class BlockSolver {
   std::array<std::vector<double>, 3> m_xt, m_at;            ///< grid velocity and acceleration
   bool m_moving = false;
   void fill_ghost_band(std::vector<double>& a) const;
+  void mirror_axis_ghosts(std::vector<double>& a, double sign) const;  ///< axis ghosts = sign * source
   void update_face_area_vectors();  ///< m_face_S from the node area vectors
   void exchange_q();
   void exchange_q_and_fringes();

@@ -17,6 +17,11 @@ struct CellPoint {
   std::array<double, 8> weights() const;
 };
 
+/// The local coordinates (u, v, w) of `x` in the trilinear hexahedron `corners` (ordered as
+/// CellPoint::weights), by Newton's method from the centre (method.md A.8); nothing when the Jacobian
+/// is singular or Newton does not settle. The result may lie outside [0, 1]^3: the caller decides.
+std::optional<Vec3> local_coordinates(const std::array<Vec3, 8>& corners, const Vec3& x);
+
 /// The cell of the real points of `b` that contains `x` (tolerance 1e-9 in local coordinates),
 /// searching every cell whose bounding box holds x and inverting the trilinear map by Newton's method.
 /// `extra` widens the search by that many cells past the last real point along i, j, k (into the

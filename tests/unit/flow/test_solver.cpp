@@ -2,10 +2,13 @@
 // identities at work), and a diverging run reported with its step, block and point.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 #include "freeflight/core/error.hpp"
 #include "freeflight/flow/solver.hpp"
+#include "freeflight/grid/generators.hpp"
 
 using namespace freeflight;
 using flow::State;
@@ -159,4 +162,43 @@ TEST(Solver, FringePointsAreSetFromOutsideAndHolesAreNeverRead) {
           EXPECT_TRUE(q.allFinite()) << i << " " << j << " " << k;
         }
       }
+}
+
+TEST(Solver, FreeStreamCrossesTheAxisOfASphereOGrid) {
+  // A spherical shell O-grid (i around, periodic; j pole to pole with axis faces; k radial), the
+  // stream entering and leaving through both radial faces: the flow across the polar axes goes
+  // through the axis ghosts (the points half a turn round) and must stay uniform.
+  grid::Block b = grid::make_sphere("shell", {25, 17, 9}, 2, 0.5, 1.5, 0.05);
+  b.compute_metrics();
+  std::array<flow::FaceBc, 6> faces;
+  faces[0].type = faces[1].type = flow::BcType::kPeriodic;
+  faces[2].type = faces[3].type = flow::BcType::kAxis;
+  const State q0(0.0, 0.6, -0.3, 0.8);  // oblique to the axis
+  for (int f = 4; f < 6; ++f) faces[f].type = flow::BcType::kInlet, faces[f].velocity = Vec3(q0[1], q0[2], q0[3]);
+  flow::FlowParams p;
+  p.nu = 0.01;
+  p.max_subiterations = 10;
+  flow::BlockSolver s(b, faces, p);
+  s.initialize(q0, 0.0);
+  for (int n = 1; n <= 20; ++n) s.step(0.05, 0.05 * n);
+  EXPECT_LT(max_deviation(s, q0), 1e-10);
+  // The same with the shell translating and turning (the grid terms cross the axis too).
+  flow::BlockSolver m(b, faces, p);
+  m.initialize(q0, 0.0);
+  const Vec3 v(0.2, -0.1, 0.3), w(0.0, 0.4, 0.3);
+  for (int n = 1; n <= 20; ++n) {
+    const double t = 0.05 * n;
+    flow::RigidMotion r;
+    r.R = Eigen::AngleAxisd(w.norm() * t, w.normalized()).toRotationMatrix();
+    r.p = v * t;
+    r.v = v;
+    r.w = w;
+    m.set_motion(r);
+    m.step(0.05, t);
+  }
+  EXPECT_LT(max_deviation(m, q0), 1e-10);
+  // An axis face needs a periodic i with an odd count: refused otherwise.
+  std::array<flow::FaceBc, 6> bad = faces;
+  bad[0].type = bad[1].type = flow::BcType::kFarfield;
+  EXPECT_THROW(flow::BlockSolver(b, bad, p), core::InputError);
 }

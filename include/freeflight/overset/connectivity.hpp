@@ -1,0 +1,155 @@
+// Overset connectivity (method.md A.8): which points of each block are solved (field), blanked out
+// (hole) or set by trilinear interpolation from a cell of another block (fringe receiver), rebuilt
+// whenever a block moves. No flow physics here: the caller interpolates its own variables through the
+// donors.
+//
+// The rules, for blocks in one global frame (design.md "overset"):
+//  1. Points of a block inside the closed wall surface of another block (a solid) are holes.
+//  2. The `layers` planes next to an overset face are receivers (the block's outer boundary).
+//  3. A point is covered when a cell of another block holds it, that cell is smaller than the point's
+//     own volume and none of its corners is a solid or an outer receiver of its block: the finer block
+//     takes over there.
+//  4. A covered point is a receiver when a field point's stencil (+-1 and +-2 along each index
+//     direction, +-1 diagonally for the viscous cross terms) reaches it, else a hole.
+//  5. Each receiver takes the finest cell of another block without a hole corner (cells whose corners
+//     are all field points first).
+// What cannot be connected (a receiver without a donor, a field stencil reaching a hole) is listed,
+// not thrown: the caller names it to the user.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "freeflight/grid/block.hpp"
+#include "freeflight/grid/locate.hpp"
+
+namespace freeflight::overset {
+
+using grid::Vec3;
+
+/// iblank values (the same as flow::Iblank): solved, blanked out, interpolated.
+constexpr std::int8_t kField = 1, kHole = 0, kFringe = -1;
+
+/// What a block face is, as far as the connectivity cares. Periodic directions come from the block.
+enum class Face { kOther, kWall, kOverset, kAxis };
+
+/// One block of the grid system: its current coordinates (global frame, ghosts set; metrics
+/// computed) and its face roles (imin, imax, jmin, jmax, kmin, kmax). The block is not owned.
+struct BlockView {
+  const grid::Block* block = nullptr;
+  std::array<Face, 6> faces{};
+};
+
+/// A donor cell of `block`: its 8 corners (point indices, ordered as grid::CellPoint::weights) and their
+/// trilinear weights. Most cells are (i..i+1, j..j+1, k..k+1); next to an axis face a cell spans the
+/// axis, between two opposite sectors of the first ring of nodes.
+struct Donor {
+  int block = -1;
+  std::array<std::array<int, 3>, 8> nodes{};
+  std::array<double, 8> weights{};
+  double volume = 0.0;  ///< mean node volume of the cell (L_ref^3): the resolution the choice compares
+};
+
+/// A receiver point (real indices) of `block` and its donor.
+struct Receiver {
+  int block = 0;
+  std::array<int, 3> point{0, 0, 0};
+  Donor donor;
+};
+
+/// A point the rules could not connect.
+struct Problem {
+  int block = 0;
+  std::array<int, 3> point{0, 0, 0};
+  std::string what;
+};
+
+/// Point counts of one block (real points, periodic seams counted twice).
+struct Counts {
+  long long field = 0, fringe = 0, hole = 0;
+};
+
+/// The result of connect().
+struct Connectivity {
+  std::vector<std::vector<std::int8_t>> iblank;  ///< per block, Block::size() entries (ghosts kField)
+  std::vector<Receiver> receivers;               ///< grouped by block, each group in index order
+  std::vector<std::size_t> first;                ///< receivers of block b: [first[b], first[b + 1])
+  std::vector<Problem> problems;
+  std::vector<Counts> counts;
+  /// With Options::previous: the points that were holes and are now solved or receivers, each with a
+  /// donor (the finest cell without a hole corner) to start from.
+  std::vector<Receiver> revived;
+};
+
+/// Settings of connect().
+struct Options {
+  int layers = 2;  ///< receiver layers at overset faces and around holes (the stencil's reach)
+  const std::vector<std::vector<std::int8_t>>* previous = nullptr;  ///< the last connectivity's iblank
+};
+
+/// The closed wall surface of an O-grid block (kmin wall, i periodic, both j faces on the axis),
+/// triangulated, its ends closed by fans to the extrapolated axis points. inside() is the winding
+/// number test, exact for a watertight surface.
+class Solid {
+ public:
+  explicit Solid(const grid::Block& b);
+  /// Generalised winding number of the surface about x (1 inside, 0 outside).
+  double winding(const Vec3& x) const;
+  bool inside(const Vec3& x) const;
+
+ private:
+  std::vector<std::array<Vec3, 3>> m_tri;
+  Vec3 m_lo, m_hi;
+};
+
+/// Whether a block encloses a solid (the O-grid topology of Solid).
+bool encloses_solid(const BlockView& v);
+
+/// Cell search in one block: cell bounding boxes binned on a uniform lattice. Next to an axis face
+/// the cells across the axis (opposite sectors of the first ring) fill the gap the grid lines leave.
+class CellFinder {
+ public:
+  explicit CellFinder(const BlockView& v);
+  /// The cell holding x (local coordinates within 1e-9 of the cell) with its weights, or nothing;
+  /// `block` and `volume` of the result are left for the caller.
+  std::optional<Donor> find(const Vec3& x) const;
+  bool in_box(const Vec3& x) const {
+    return (x.array() >= m_lo.array()).all() && (x.array() <= m_hi.array()).all();
+  }
+
+ private:
+  const grid::Block* m_b;
+  int m_cells_i = 0, m_cells_j = 0, m_cells_k = 0, m_half = 0;
+  bool m_axis_lo = false, m_axis_hi = false;
+  Vec3 m_lo, m_hi;
+  std::array<int, 3> m_nbin{1, 1, 1};
+  Vec3 m_bin_size;
+  std::vector<std::array<double, 6>> m_box;  ///< per cell: lo, hi
+  std::vector<int> m_start, m_items;         ///< CSR lists of cells per bin
+  /// Cell c: the regular cells first (i fastest), then the axis cells of jmin, then of jmax.
+  std::array<std::array<int, 3>, 8> nodes(int c) const;
+};
+
+/// Builds the connectivity of the grid system.
+Connectivity connect(const std::vector<BlockView>& blocks, const Options& o = {});
+
+/// The stencil offsets rule 4 protects (the flow solver's reach from a solved point).
+const std::vector<std::array<int, 3>>& stencil();
+
+/// The value at a donor: the weighted sum of f(i, j, k) over its corners.
+template <class F>
+auto interpolate(const Donor& d, F&& f) {
+  using T = std::decay_t<decltype(f(0, 0, 0))>;
+  T v = d.weights[0] * f(d.nodes[0][0], d.nodes[0][1], d.nodes[0][2]);
+  for (int m = 1; m < 8; ++m) v += d.weights[m] * f(d.nodes[m][0], d.nodes[m][1], d.nodes[m][2]);
+  return v;
+}
+
+/// One line per block, e.g. "background: 1200 field, 96 fringe, 40 hole".
+std::vector<std::string> summary(const std::vector<BlockView>& blocks, const Connectivity& c);
+
+}  // namespace freeflight::overset

@@ -1,0 +1,156 @@
+// The overset connectivity: donors reproduce linear fields (method.md E.5, 6), solids are found by
+// their winding number, holes are wrapped in receivers so that no solved stencil reads a hole, and the
+// component's outer layers take donors from the background.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+#include "freeflight/grid/generators.hpp"
+#include "freeflight/overset/connectivity.hpp"
+
+using namespace freeflight;
+using overset::Face;
+using overset::Vec3;
+
+namespace {
+
+grid::Block cartesian(const std::string& name, int n, double lo, double hi) {
+  std::array<std::vector<double>, 3> axes;
+  for (auto& a : axes)
+    for (int m = 0; m < n; ++m) a.push_back(lo + (hi - lo) * m / (n - 1));
+  grid::Block b = grid::make_cartesian(name, axes, 2);
+  b.compute_metrics();
+  return b;
+}
+
+/// A finer patch, turned about z and shifted: every point of it lies inside the background.
+grid::Block turned_patch(int n) {
+  grid::Block b = cartesian("patch", n, -0.6, 0.6);
+  const core::Mat3 R = Eigen::AngleAxisd(0.4, Vec3(0.2, 0.3, 1.0).normalized()).toRotationMatrix();
+  for (std::size_t p = 0; p < b.size(); ++p) {
+    const Vec3 x = R * Vec3(b.x()[p], b.y()[p], b.z()[p]) + Vec3(0.1, -0.05, 0.07);
+    b.x()[p] = x.x(), b.y()[p] = x.y(), b.z()[p] = x.z();
+  }
+  b.compute_metrics();
+  return b;
+}
+
+std::array<Face, 6> all(Face f) { return {f, f, f, f, f, f}; }
+
+double linear(const Vec3& x) { return 0.7 + 1.3 * x.x() - 2.1 * x.y() + 0.4 * x.z(); }
+
+/// The largest error of a linear field interpolated at every receiver, and whether every solved
+/// point's stencil sees only solved or interpolated points.
+double receiver_error(const std::vector<overset::BlockView>& v, const overset::Connectivity& c) {
+  double worst = 0.0;
+  for (const auto& r : c.receivers) {
+    const grid::Block& D = *v[static_cast<std::size_t>(r.donor.block)].block;
+    const double f = overset::interpolate(r.donor, [&](int i, int j, int k) { return linear(D.point(i, j, k)); });
+    const Vec3 x = v[static_cast<std::size_t>(r.block)].block->point(r.point[0], r.point[1], r.point[2]);
+    worst = std::max(worst, std::abs(f - linear(x)));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(Overset, PatchInABoxIsConnectedAndLinearFieldsInterpolateExactly) {
+  const grid::Block bg = cartesian("background", 31, -1.5, 1.5), patch = turned_patch(25);
+  std::vector<overset::BlockView> v{{&bg, all(Face::kOther)}, {&patch, all(Face::kOverset)}};
+  const auto c = overset::connect(v);
+  ASSERT_TRUE(c.problems.empty()) << c.problems.front().what;
+  // The patch (spacing 0.05) is finer than the background (0.1): its outer two layers are receivers,
+  // the background is blanked inside it and interpolated in a band around the hole.
+  const auto n = patch.dims();
+  EXPECT_EQ(c.counts[1].fringe, n.points() - (n.ni - 4LL) * (n.nj - 4) * (n.nk - 4));
+  EXPECT_GT(c.counts[0].hole, 100);
+  EXPECT_GT(c.counts[0].fringe, 100);
+  EXPECT_EQ(c.receivers.size(), static_cast<std::size_t>(c.counts[0].fringe + c.counts[1].fringe));
+  EXPECT_LT(receiver_error(v, c), 1e-12);
+  for (const auto& r : c.receivers) {
+    ASSERT_NE(r.donor.block, r.block);
+    double sum = 0.0;
+    for (double w : r.donor.weights) sum += w;
+    EXPECT_NEAR(sum, 1.0, 1e-13);
+  }
+  // Every hole is at least two points away from every solved point along the grid lines.
+  for (int k = 0; k < bg.dims().nk; ++k)
+    for (int j = 0; j < bg.dims().nj; ++j)
+      for (int i = 0; i < bg.dims().ni; ++i) {
+        if (c.iblank[0][bg.index(i, j, k)] != overset::kField) continue;
+        for (const auto& s : overset::stencil()) {
+          const int a = i + s[0], b = j + s[1], e = k + s[2];
+          if (a < 0 || b < 0 || e < 0 || a >= bg.dims().ni || b >= bg.dims().nj || e >= bg.dims().nk) continue;
+          ASSERT_NE(c.iblank[0][bg.index(a, b, e)], overset::kHole) << i << " " << j << " " << k;
+        }
+      }
+}
+
+TEST(Overset, SphereIsCutOutOfTheBackgroundAndItsOuterLayersAreInterpolated) {
+  const grid::Block bg = cartesian("background", 41, -2.0, 2.0);  // spacing 0.1
+  grid::Block sphere = grid::make_sphere("sphere", {25, 17, 13}, 2, 0.5, 1.2, 0.02);
+  sphere.compute_metrics();
+  std::array<Face, 6> sf{Face::kOther, Face::kOther, Face::kAxis, Face::kAxis, Face::kWall, Face::kOverset};
+  std::vector<overset::BlockView> v{{&bg, all(Face::kOther)}, {&sphere, sf}};
+  ASSERT_TRUE(overset::encloses_solid(v[1]));
+  const overset::Solid solid(sphere);
+  EXPECT_NEAR(solid.winding(Vec3(0.0, 0.0, 0.0)), 1.0, 1e-9);
+  EXPECT_NEAR(solid.winding(Vec3(0.1, -0.2, 0.4)), 1.0, 1e-9);   // near the pole, inside
+  EXPECT_NEAR(solid.winding(Vec3(0.0, 0.01, 0.6)), 0.0, 1e-9);   // beyond the pole, outside
+  EXPECT_NEAR(solid.winding(Vec3(1.0, 1.0, 1.0)), 0.0, 1e-9);
+  const auto c = overset::connect(v);
+  ASSERT_TRUE(c.problems.empty()) << c.problems.front().what << " in block " << c.problems.front().block;
+  for (int k = 0; k < bg.dims().nk; ++k)
+    for (int j = 0; j < bg.dims().nj; ++j)
+      for (int i = 0; i < bg.dims().ni; ++i) {
+        const double r = bg.point(i, j, k).norm();
+        const auto ib = c.iblank[0][bg.index(i, j, k)];
+        if (r < 0.5) {
+          EXPECT_EQ(ib, overset::kHole) << "inside the sphere at r = " << r;
+        }
+        if (r > 1.2 + 0.25) {
+          EXPECT_EQ(ib, overset::kField) << "outside the sphere grid at r = " << r;
+        }
+      }
+  // The sphere grid: its last two radial layers are receivers from the background, and so are the
+  // outer layers where its cells have grown coarser than the background's (the finer grid wins);
+  // the layers near the wall are solved.
+  const auto n = sphere.dims();
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) {
+        const auto ib = c.iblank[1][sphere.index(i, j, k)];
+        if (k < 4) {
+          EXPECT_EQ(ib, overset::kField) << i << " " << j << " " << k;
+        }
+        if (k >= n.nk - 2) {
+          EXPECT_NE(ib, overset::kField) << i << " " << j << " " << k;
+        }
+      }
+  for (const auto& r : c.receivers) {
+    if (r.block == 1) {
+      EXPECT_EQ(r.donor.block, 0);
+    }
+  }
+  EXPECT_LT(receiver_error(v, c), 1e-12);
+}
+
+TEST(Overset, PointsOnTheAxisOfAnOGridAreFoundInCellsAcrossTheAxis) {
+  grid::Block sphere = grid::make_sphere("sphere", {25, 17, 9}, 2, 0.5, 1.5, 0.05);
+  sphere.compute_metrics();
+  std::array<Face, 6> sf{Face::kOther, Face::kOther, Face::kAxis, Face::kAxis, Face::kWall, Face::kOverset};
+  const overset::CellFinder f({&sphere, sf});
+  // On the axis, above either pole: half a cell beyond the first nodes along j.
+  for (double z : {0.8, -0.8}) {
+    const auto d = f.find(Vec3(0.0, 0.0, z));
+    ASSERT_TRUE(d.has_value()) << z;
+    // A cell across the axis: all its corners on the first (or last) ring of nodes.
+    for (const auto& q : d->nodes) EXPECT_EQ(q[1], z > 0 ? 0 : sphere.dims().nj - 1);
+    const Vec3 x = overset::interpolate(*d, [&](int i, int j, int k) -> Vec3 { return sphere.point(i, j, k); });
+    EXPECT_LT((x - Vec3(0.0, 0.0, z)).norm(), 1e-9);
+  }
+  EXPECT_FALSE(f.find(Vec3(0.0, 0.0, 0.3)).has_value());  // inside the sphere
+  EXPECT_FALSE(f.find(Vec3(0.0, 0.0, 2.5)).has_value());  // outside the grid
+}

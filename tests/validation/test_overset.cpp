@@ -1,0 +1,73 @@
+// The overset coupling through the executable, against an exact solution: the 2-D Taylor-Green vortex
+// (u = sin x cos y F, v = -cos x sin y F, F = exp(-2 nu t)) on the periodic box with a finer patch
+// overset on its middle (cases/validation/taylor_green_overset.yaml), sampled at t = 1 along two lines
+// that cross the patch and the hole-fringe band of the box.
+//
+// Measured (dt = 0.05, Re = 20): box 33^2 alone max |u - u_exact| = 9.5e-3; box 33^2 + patch 25^2
+// 1.54e-2 (the interpolation at the overset boundaries costs a factor 1.6 on this coarse grid); box 65^2
+// + patch 49^2 4.1e-3 (order 1.9; the box alone 2.3e-3); the patch turning by 0.5 rad during the run
+// (connectivity rebuilt every step) 1.7e-2. Tolerances: 2e-2 coarse (and at most twice the box alone),
+// 6e-3 fine, a refinement ratio above 3, 2.5e-2 turning. A broken fringe exchange (receivers left at
+// the initial field) is off by about 1 - F = 0.1 in the patch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "../support/process.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kLines =
+    " --set 'output.lines=[{name: diagonal, start: [1.0, 1.2, 0.1], end: [5.3, 5.0, 0.1], points: 87},"
+    " {name: x_axis, start: [0.3, 3.0, 0.1], end: [6.0, 3.0, 0.1], points: 115}]'";
+const std::string kFine =
+    " --set 'grid.blocks[0].dims=[65,65,3]' --set 'grid.blocks[0].cartesian.extent_max=[6.283185307179586, "
+    "6.283185307179586, 0.19634954084936207]'";
+
+/// Runs a Taylor-Green case with extra options; returns the largest |u - u_exact|, |v - v_exact| on
+/// its two lines at the end (t = 1).
+double run_and_measure(const std::string& name, const std::string& file, const std::string& options) {
+  const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / name;
+  fs::remove_all(out);
+  std::string log;
+  const std::string cmd = std::string(FREEFLIGHT_BINARY) + " " + FREEFLIGHT_SOURCE_DIR + "/cases/validation/" + file +
+                          " -q --output " + out.string() + kLines + options;
+  EXPECT_EQ(freeflight::test::run_command(cmd, log), 0) << log;
+  const double nu = 0.05, F = std::exp(-2.0 * nu * 1.0);
+  double worst = 0.0;
+  for (const char* line : {"diagonal", "x_axis"}) {
+    const auto rows = freeflight::test::read_csv_rows(out / "lines" / (std::string(line) + ".csv"));  // s,x,y,z,p,u,v,w
+    EXPECT_GT(rows.size(), 80u) << line;
+    for (const auto& r : rows) {
+      const double ue = std::sin(r[1]) * std::cos(r[2]) * F, ve = -std::cos(r[1]) * std::sin(r[2]) * F;
+      worst = std::max({worst, std::abs(r[5] - ue), std::abs(r[6] - ve)});
+    }
+  }
+  std::printf("Taylor-Green %s: max |u - u_exact| on the lines at t = 1: %.3e\n", name.c_str(), worst);
+  return worst;
+}
+
+}  // namespace
+
+TEST(Overset, TaylorGreenOnAPatchConvergesAtSecondOrder) {
+  const double single = run_and_measure("tg_single", "taylor_green.yaml", " --set flow.max_subiterations=60");
+  const double coarse = run_and_measure("tg_overset", "taylor_green_overset.yaml", " --set flow.max_subiterations=30");
+  const double fine = run_and_measure("tg_overset_fine", "taylor_green_overset.yaml",
+                                      kFine + " --set 'grid.blocks[1].dims=[49,49,3]' --set "
+                                              "'grid.blocks[1].cartesian.extent_max=[4.3,4.3,0.19634954084936207]' --set "
+                                              "flow.max_subiterations=60");
+  EXPECT_LT(coarse, 2e-2);
+  EXPECT_LT(coarse, 2.0 * single);
+  EXPECT_LT(fine, 6e-3);
+  EXPECT_GT(coarse / fine, 3.0);
+}
+
+TEST(Overset, TaylorGreenWithATurningPatch) {
+  const double err = run_and_measure("tg_overset_turning", "taylor_green_overset.yaml",
+                                     " --set flow.max_subiterations=30 --set "
+                                     "'grid.blocks[1].motion.angular_velocity=[0,0,0.5]'");
+  EXPECT_LT(err, 2.5e-2);
+}
