@@ -7,6 +7,12 @@
   build/bin/freeflight cases/validation/stokes_plate.yaml --output output/stokes_plate
   scripts/plot_validation.py stokes output/stokes_plate          # u at y = delta/2, delta, 2 delta
 
+  build/bin/freeflight cases/validation/taylor_green_overset.yaml --output output/tgo
+  scripts/plot_validation.py taylor_green_line output/tgo        # u, v on the lines against the exact field
+
+  build/bin/freeflight cases/validation/sphere_re100.yaml --output output/sphere
+  scripts/plot_validation.py sphere output/sphere                # C_D and L_s / D against Johnson & Patel
+
 Prints the comparison figures (relative energy error; amplitude and phase errors at the three depths,
 fitted over the last period) and writes OUTPUT/CASE.png. Reads nu from OUTPUT/case.resolved.yaml.
 """
@@ -106,14 +112,72 @@ def stokes(out, png):
     fig.savefig(png, dpi=120)
 
 
+def taylor_green_line(out, png):
+    nu = 1.0 / reynolds(out)
+    h = read_csv(os.path.join(out, "flow_history.csv"))
+    t = float(np.atleast_1d(h["t"])[-1])
+    F = np.exp(-2 * nu * t)
+    names = sorted(f[:-4] for f in os.listdir(os.path.join(out, "lines")) if f.endswith(".csv") and "_step" not in f)
+    if not names:
+        fail(f"{out}/lines has no line files")
+    fig, ax = plt.subplots(1, len(names), figsize=(5 * len(names), 4), squeeze=False)
+    for a, name in zip(ax[0], names):
+        d = read_csv(os.path.join(out, "lines", name + ".csv"))
+        ue = np.sin(d["x"]) * np.cos(d["y"]) * F
+        ve = -np.cos(d["x"]) * np.sin(d["y"]) * F
+        err = max(np.abs(d["u"] - ue).max(), np.abs(d["v"] - ve).max())
+        print(f"Taylor-Green line {name} at t = {t:g}: max |u - u_exact|, |v - v_exact| = {err:.3e}")
+        a.plot(d["s"], d["u"], "o", ms=3, label="u freeflight")
+        a.plot(d["s"], ue, "k-", lw=1, label="u exact")
+        a.plot(d["s"], d["v"], "s", ms=3, label="v freeflight")
+        a.plot(d["s"], ve, "k--", lw=1, label="v exact")
+        a.set_xlabel("s along the line [L_ref]")
+        a.set_title(name)
+        a.legend(fontsize=8)
+    fig.suptitle(f"Taylor-Green vortex at t = {t:g}")
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+
+
+def sphere(out, png):
+    f = read_csv(os.path.join(out, "forces.csv"))
+    last = f[-1] if f.ndim else f
+    q = 0.5 * np.pi / 4.0
+    cd, cdp = last["Fx"] / q, last["Fpx"] / q
+    print(f"sphere: C_D = {cd:.4f} (published 1.09, {100 * (cd / 1.09 - 1):+.1f}%), pressure {cdp:.4f}, "
+          f"friction {cd - cdp:.4f}, side forces {np.hypot(last['Fy'], last['Fz']) / q:.2e}")
+    w = read_csv(os.path.join(out, "lines", "wake.csv"))
+    x, u = w["x"], w["u"]
+    i = np.where((u[:-1] < 0) & (u[1:] >= 0))[0]
+    if len(i):
+        x0 = x[i[0]] + (x[i[0] + 1] - x[i[0]]) * (-u[i[0]]) / (u[i[0] + 1] - u[i[0]])
+        print(f"sphere: recirculation length L_s / D = {x0 - 0.5:.3f} (published 0.87)")
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    ax[0].plot(f["step"], f["Fx"] / q, "-")
+    ax[0].axhline(1.09, color="k", ls=":", label="1.09 (Johnson & Patel)")
+    ax[0].set_xlabel("iteration")
+    ax[0].set_ylabel("C_D")
+    ax[0].legend()
+    ax[1].plot(x, u, "-")
+    ax[1].axhline(0, color="k", lw=0.5)
+    ax[1].axvline(0.5 + 0.87, color="k", ls=":", label="end of the published bubble")
+    ax[1].set_xlabel("x / D on the wake axis")
+    ax[1].set_ylabel("u / U")
+    ax[1].legend(fontsize=8)
+    fig.suptitle("Sphere, Re = 100")
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("case", choices=["taylor_green", "stokes"])
+    p.add_argument("case", choices=["taylor_green", "taylor_green_line", "stokes", "sphere"])
     p.add_argument("output", help="the run's output folder")
     p.add_argument("--out", help="PNG file (default OUTPUT/CASE.png)")
     a = p.parse_args()
     png = a.out or os.path.join(a.output, f"{a.case}.png")
-    (taylor_green if a.case == "taylor_green" else stokes)(a.output, png)
+    {"taylor_green": taylor_green, "taylor_green_line": taylor_green_line, "stokes": stokes,
+     "sphere": sphere}[a.case](a.output, png)
     print(f"plot_validation.py: wrote {png}")
 
 

@@ -45,6 +45,10 @@ freeflight_module(overset
   SOURCES overset/connectivity.cpp
   DEPS freeflight::core freeflight::grid)
 
+freeflight_module(forces
+  SOURCES forces/surface.cpp
+  DEPS freeflight::core freeflight::grid freeflight::flow)
+
 freeflight_module(io
   SOURCES io/timeseries.cpp io/grid_file.cpp io/snapshot.cpp
   DEPS freeflight::core freeflight::grid
@@ -53,7 +57,7 @@ freeflight_module(io
 freeflight_module(app
   SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp app/grids.cpp app/flow_run.cpp app/snapshots.cpp
   DEPS freeflight::core freeflight::parallel freeflight::config freeflight::kinematics freeflight::dynamics
-       freeflight::grid freeflight::flow freeflight::overset freeflight::io
+       freeflight::grid freeflight::flow freeflight::overset freeflight::forces freeflight::io
   PRIVATE_DEPS CLI11::CLI11 yaml-cpp)
 
 add_executable(freeflight app/main.cpp)

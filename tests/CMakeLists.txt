@@ -46,6 +46,10 @@ freeflight_unit_test(unit_overset
   SOURCES unit/overset/test_connectivity.cpp
   LIBS freeflight::overset)
 
+freeflight_unit_test(unit_forces
+  SOURCES unit/forces/test_surface.cpp
+  LIBS freeflight::forces)
+
 freeflight_unit_test(unit_config
   SOURCES unit/config/test_loader.cpp unit/config/test_cases.cpp unit/config/test_derived.cpp
   LIBS freeflight::config)

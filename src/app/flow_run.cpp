@@ -17,6 +17,7 @@
 #include "freeflight/app/snapshots.hpp"
 #include "freeflight/io/snapshot.hpp"
 #include "freeflight/flow/solver.hpp"
+#include "freeflight/forces/surface.hpp"
 #include "freeflight/grid/locate.hpp"
 #include "freeflight/overset/connectivity.hpp"
 #include "freeflight/io/timeseries.hpp"
@@ -531,7 +532,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     const std::string units =
         "freeflight flow history, non-dimensional: t [t_ref]; kinetic_energy = 1/2 sum |u|^2 V over the solved points "
         "[rho u_ref^2 L_ref^3] (overset blocks: summed over the blocks, their overlaps counted in each); subiterations "
-        "(steady: iterations); relative_residual = L2 of the residual over its first value in the step (overset: the "
+        "(steady: iterations); relative_residual = L2 of the residual over its largest value in the step (overset: the "
         "largest over the blocks); res_* RMS of R/V per equation and max_div = max |div u| [u_ref/L_ref] (overset: the "
         "largest over the blocks)";
     history = restart.empty() ? std::make_unique<io::CsvWriter>(path, columns, units)
@@ -539,7 +540,45 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
                                     path, columns, units, first_step,
                                     (std::filesystem::path(earlier_dir) / "flow_history.csv").string());
   }
+  // Forces on the walls of the blocks that enclose a solid (an O-grid's kmin wall), about the origin.
+  std::vector<std::size_t> solid_blocks;
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    const auto& bs = c.grid->blocks[b].boundaries;
+    const config::BoundaryConfig* f[6] = {&bs.imin, &bs.imax, &bs.jmin, &bs.jmax, &bs.kmin, &bs.kmax};
+    overset::BlockView v{&blocks[b], {}};
+    for (int m = 0; m < 6; ++m) v.faces[static_cast<std::size_t>(m)] = face_role(f[m]->type);
+    if (overset::encloses_solid(v)) solid_blocks.push_back(b);
+  }
+  std::unique_ptr<io::CsvWriter> force_csv;
+  if (parallel::world_rank() == 0 && !solid_blocks.empty()) {
+    const std::string path = (std::filesystem::path(out_dir) / "forces.csv").string();
+    const std::vector<std::string> columns{"step", "t", "block", "Fx", "Fy", "Fz", "Fpx", "Fpy", "Fpz",
+                                           "Mx", "My", "Mz", "area"};
+    const std::string units =
+        "freeflight surface forces on each solid's wall (block = index in grid.blocks), non-dimensional, global axes: "
+        "t [t_ref]; F = pressure + viscous force of the fluid on the wall [rho u_ref^2 L_ref^2]; Fp its pressure part; "
+        "M torque about the origin [rho u_ref^2 L_ref^3]; area [L_ref^2]; steady runs: step = iteration";
+    force_csv = restart.empty() ? std::make_unique<io::CsvWriter>(path, columns, units)
+                                : std::make_unique<io::CsvWriter>(
+                                      path, columns, units, first_step,
+                                      (std::filesystem::path(earlier_dir) / "forces.csv").string());
+  }
+  auto force_rows = [&](std::int64_t step, double t, bool to_csv, bool log_them) {
+    for (std::size_t b : solid_blocks) {
+      const forces::Wrench w = forces::integrate(*solvers[b], 4, p.nu, flow::Vec3::Zero());
+      const flow::Vec3 F = w.force();
+      if (force_csv && to_csv) {
+        force_csv->row({double(step), t, double(b), F.x(), F.y(), F.z(), w.pressure.x(), w.pressure.y(), w.pressure.z(),
+                        w.torque.x(), w.torque.y(), w.torque.z(), w.area});
+      }
+      if (log_them) {
+        log.info("forces on '{}': F = ({:.6g}, {:.6g}, {:.6g}), pressure part ({:.6g}, {:.6g}, {:.6g}), wall area {:.6g}",
+                 blocks[b].name(), F.x(), F.y(), F.z(), w.pressure.x(), w.pressure.y(), w.pressure.z(), w.area);
+      }
+    }
+  };
   auto history_row = [&](std::int64_t step, double t, const flow::IterationStats& st) {
+    force_rows(step, t, true, false);
     double ke = 0.0;
     for (const auto& s : solvers) ke += s->kinetic_energy();
     parallel::sum_all(&ke, 1);
@@ -549,7 +588,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   };
   // One pseudo-time iteration of every block (overset: block after block, each reading its donors'
   // latest values), their norms combined: the largest per quantity.
-  auto iterate_all = [&](int it, std::vector<double>& first, bool& all_converged, double tolerance) {
+  auto iterate_all = [&](int it, std::vector<flow::ResidualScale>& first, bool& all_converged, double tolerance) {
     flow::IterationStats all;
     all_converged = true;
     for (std::size_t b = 0; b < nblocks; ++b) {
@@ -589,7 +628,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     {
       core::PhaseTimers::Scope scope(timers, "flow");
       for (auto& s : solvers) s->begin_steady();
-      std::vector<double> first(nblocks, 0.0);
+      std::vector<flow::ResidualScale> first(nblocks);
       for (int it = 1; it <= max_it; ++it) {
         bool conv = false;
         st = iterate_all(it, first, conv, fc.steady_tolerance);
@@ -611,6 +650,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     log.info("steady: {} after {} iterations, relative residual {:.3e}, max |div u| {:.3e} at ({}, {}, {})",
              st.converged ? "converged" : (stopped ? "stopped by a signal" : "NOT converged (iteration limit)"),
              st.iterations, st.relative_residual, st.max_divergence, st.worst[0] + 1, st.worst[1] + 1, st.worst[2] + 1);
+    force_rows(st.iterations, c.time.start, false, true);
     snapshot(st.iterations, c.time.start);
   } else {
     core::Progress progress(std::max<std::int64_t>(d.steps - first_step, 1), c.output.progress_interval_s);
@@ -624,7 +664,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
         core::PhaseTimers::Scope scope(timers, "flow");
         if (moving) place(t, fmt::format("at step {} (t = {:.6g})", n, t));
         for (auto& s : solvers) s->begin_step(d.dt, t);
-        std::vector<double> first(nblocks, 0.0);
+        std::vector<flow::ResidualScale> first(nblocks);
         for (int it = 1; it <= p.max_subiterations; ++it) {
           bool conv = false;
           st = iterate_all(it, first, conv, 0.0);
@@ -650,6 +690,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       if (stopped || (snap_every > 0 && (n % snap_every == 0 || n == d.steps))) snapshot(n, t);
       if (stopped) {
         if (history) history->flush();
+        if (force_csv) force_csv->flush();
         probes.flush();
         log.warn("stopped by {} after step {} of {} (t = {:.6g}); continue with --restart {}", core::signal_name(stopped),
                  n, d.steps, t, series.path(n));
@@ -661,6 +702,8 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     }
   }
   if (history) history->flush();
+  if (force_csv) force_csv->flush();
+  if (!steady) force_rows(d.steps, c.time.start + d.steps * d.dt, false, true);
   {
     core::PhaseTimers::Scope scope(timers, "output");
     probes.write(solvers, steady ? 0 : d.steps, steady ? c.time.start : c.time.start + d.steps * d.dt, false);

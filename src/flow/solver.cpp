@@ -628,24 +628,30 @@ IterationStats BlockSolver::iterate() {
   return st;
 }
 
-IterationStats BlockSolver::measured_iteration(int it, double& first) {
+IterationStats BlockSolver::measured_iteration(int it, ResidualScale& scale) {
   IterationStats s = iterate();
   const double norm = std::sqrt(s.residual[0] * s.residual[0] / (m_p.beta * m_p.beta) + s.residual[1] * s.residual[1] +
                                 s.residual[2] * s.residual[2] + s.residual[3] * s.residual[3]);
-  if (it == 1) first = norm > 0 ? norm : 1.0;
+  if (it == 1) scale = {norm, 0.0};
+  // Relative to the largest norm so far: a block that starts quiet (an overset background whose first
+  // residual is round-off) converges once its residual has fallen from its peak.
+  scale.peak = std::max(scale.peak, norm);
   s.iterations = it;
-  s.relative_residual = norm / first;
+  s.relative_residual = scale.peak > 0 ? norm / scale.peak : 0.0;
+  // A blow-up: 1e8 times the first norm, that norm taken as at least 1e-6 (residuals of R/V are
+  // O(1) in reference units while a flow develops).
+  const double growth = norm / std::max(scale.first, 1e-6);
   const std::string when = fmt::format("{} {}", m_dt > 0 ? "sub-iteration" : "iteration", it);
   if (!std::isfinite(norm)) {
     check_finite(when);
     throw core::DivergedError(fmt::format("block '{}': the residual is not finite at {}: {}", m_block.name(), when,
                                           nonfinite_residual_point()));
   }
-  if (s.relative_residual > kBlowUp) {
+  if (growth > kBlowUp) {
     throw core::DivergedError(fmt::format(
         "block '{}': the residual grew by {:.3g} at {} (a blow-up); the largest |div u| = {:.3g} is at (i, j, k) = "
         "({}, {}, {}) (1-based)",
-        m_block.name(), s.relative_residual, when, s.max_divergence, s.worst[0] + 1, s.worst[1] + 1, s.worst[2] + 1));
+        m_block.name(), growth, when, s.max_divergence, s.worst[0] + 1, s.worst[1] + 1, s.worst[2] + 1));
   }
   return s;
 }
@@ -654,7 +660,7 @@ IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, i
                                          const std::function<bool(const IterationStats&)>& monitor) {
   begin_steady();
   IterationStats st;
-  double first = 0.0;
+  ResidualScale first;
   for (int it = 1; it <= max_iterations; ++it) {
     st = measured_iteration(it, first);
     st.converged = st.relative_residual < tolerance;
@@ -681,7 +687,7 @@ void BlockSolver::end_step() {
 IterationStats BlockSolver::step(double dt, double t_new) {
   begin_step(dt, t_new);
   IterationStats st;
-  double first = 0.0;
+  ResidualScale first;
   for (int it = 1; it <= m_p.max_subiterations; ++it) {
     st = measured_iteration(it, first);
     st.converged = converged(st);

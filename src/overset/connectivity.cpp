@@ -65,7 +65,8 @@ const std::vector<std::array<int, 3>>& stencil() {
 }
 
 bool encloses_solid(const BlockView& v) {
-  return v.faces[4] == Face::kWall && v.block->periodic()[0] && v.faces[2] == Face::kAxis && v.faces[3] == Face::kAxis;
+  return v.faces[4] == Face::kWall && v.block->periodic()[0] && v.faces[2] == Face::kAxis &&
+         v.faces[3] == Face::kAxis;
 }
 
 Solid::Solid(const grid::Block& b) {
@@ -136,8 +137,9 @@ CellFinder::CellFinder(const BlockView& v) : m_b(v.block) {
   m_axis_lo = v.faces[2] == Face::kAxis && periodic_odd;
   m_axis_hi = v.faces[3] == Face::kAxis && periodic_odd;
   m_half = (n.ni - 1) / 2;
-  const std::size_t cells = static_cast<std::size_t>(m_cells_i) * m_cells_j * m_cells_k +
-                            static_cast<std::size_t>((m_axis_lo ? 1 : 0) + (m_axis_hi ? 1 : 0)) * m_half * m_cells_k;
+  const std::size_t cells =
+      static_cast<std::size_t>(m_cells_i) * m_cells_j * m_cells_k +
+      static_cast<std::size_t>((m_axis_lo ? 1 : 0) + (m_axis_hi ? 1 : 0)) * m_half * m_cells_k;
   m_box.resize(cells);
   m_lo = Vec3::Constant(1e300), m_hi = Vec3::Constant(-1e300);
   for (std::size_t c = 0; c < cells; ++c) {
@@ -179,8 +181,10 @@ CellFinder::CellFinder(const BlockView& v) : m_b(v.block) {
         for (int bj = lo[1]; bj <= hi[1]; ++bj)
           for (int bi = lo[0]; bi <= hi[0]; ++bi) {
             const std::size_t q = (static_cast<std::size_t>(bk) * m_nbin[1] + bj) * m_nbin[0] + bi;
-            if (pass == 0) ++count[q];
-            else m_items[static_cast<std::size_t>(m_start[q] + count[q]++)] = static_cast<int>(c);
+            if (pass == 0)
+              ++count[q];
+            else
+              m_items[static_cast<std::size_t>(m_start[q] + count[q]++)] = static_cast<int>(c);
           }
     }
   }
@@ -189,12 +193,15 @@ CellFinder::CellFinder(const BlockView& v) : m_b(v.block) {
 std::optional<Donor> CellFinder::find(const Vec3& x) const {
   if (!in_box(x)) return std::nullopt;
   std::array<int, 3> b;
-  for (int a = 0; a < 3; ++a) b[a] = std::clamp(static_cast<int>((x[a] - m_lo[a]) / m_bin_size[a]), 0, m_nbin[a] - 1);
+  for (int a = 0; a < 3; ++a)
+    b[a] = std::clamp(static_cast<int>((x[a] - m_lo[a]) / m_bin_size[a]), 0, m_nbin[a] - 1);
   const std::size_t q = (static_cast<std::size_t>(b[2]) * m_nbin[1] + b[1]) * m_nbin[0] + b[0];
   for (int s = m_start[q]; s < m_start[q + 1]; ++s) {
     const int c = m_items[static_cast<std::size_t>(s)];
     const auto& box = m_box[static_cast<std::size_t>(c)];
-    if (x.x() < box[0] || x.y() < box[1] || x.z() < box[2] || x.x() > box[3] || x.y() > box[4] || x.z() > box[5]) continue;
+    if (x.x() < box[0] || x.y() < box[1] || x.z() < box[2] || x.x() > box[3] || x.y() > box[4] ||
+        x.z() > box[5])
+      continue;
     Donor d;
     d.nodes = nodes(c);
     std::array<Vec3, 8> corner;
@@ -357,9 +364,11 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
             for (const auto& s : stencil()) {
               std::array<int, 3> q{i + s[0], j + s[1], k + s[2]};
               if (!wrap(blocks[b], q) || ib[B.index(q[0], q[1], q[2])] != kHole) continue;
-              out.problems.push_back({b, {i, j, k},
-                                      fmt::format("the stencil of this solved point reaches the hole point ({}, {}, {})",
-                                                  q[0] + 1, q[1] + 1, q[2] + 1)});
+              out.problems.push_back(
+                  {b,
+                   {i, j, k},
+                   fmt::format("the stencil of this solved point reaches the hole point ({}, {}, {})",
+                               q[0] + 1, q[1] + 1, q[2] + 1)});
               break;
             }
             continue;
@@ -371,9 +380,12 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
           ++out.counts[b].fringe;
           const Candidate* best = choose(b, p);
           if (!best) {
-            out.problems.push_back({b, {i, j, k},
-                                    cand[b][p].empty() ? "this receiver lies in no cell of another block"
-                                                       : "every cell of another block that holds this receiver has a hole corner"});
+            out.problems.push_back(
+                {b,
+                 {i, j, k},
+                 cand[b][p].empty()
+                     ? "this receiver lies in no cell of another block"
+                     : "every cell of another block that holds this receiver has a hole corner"});
             continue;
           }
           out.receivers.push_back({b, {i, j, k}, best->donor});
@@ -386,8 +398,8 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
 std::vector<std::string> summary(const std::vector<BlockView>& blocks, const Connectivity& c) {
   std::vector<std::string> out;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    out.push_back(fmt::format("{}: {} field, {} fringe, {} hole points", blocks[b].block->name(), c.counts[b].field,
-                              c.counts[b].fringe, c.counts[b].hole));
+    out.push_back(fmt::format("{}: {} field, {} fringe, {} hole points", blocks[b].block->name(),
+                              c.counts[b].field, c.counts[b].fringe, c.counts[b].hole));
   }
   return out;
 }

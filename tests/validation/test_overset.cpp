@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include "../support/process.hpp"
 
@@ -33,13 +34,14 @@ double run_and_measure(const std::string& name, const std::string& file, const s
   const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / name;
   fs::remove_all(out);
   std::string log;
-  const std::string cmd = std::string(FREEFLIGHT_BINARY) + " " + FREEFLIGHT_SOURCE_DIR + "/cases/validation/" + file +
-                          " -q --output " + out.string() + kLines + options;
+  const std::string cmd = std::string(FREEFLIGHT_BINARY) + " " + FREEFLIGHT_SOURCE_DIR +
+                          "/cases/validation/" + file + " -q --output " + out.string() + kLines + options;
   EXPECT_EQ(freeflight::test::run_command(cmd, log), 0) << log;
   const double nu = 0.05, F = std::exp(-2.0 * nu * 1.0);
   double worst = 0.0;
   for (const char* line : {"diagonal", "x_axis"}) {
-    const auto rows = freeflight::test::read_csv_rows(out / "lines" / (std::string(line) + ".csv"));  // s,x,y,z,p,u,v,w
+    const auto rows =
+        freeflight::test::read_csv_rows(out / "lines" / (std::string(line) + ".csv"));  // s,x,y,z,p,u,v,w
     EXPECT_GT(rows.size(), 80u) << line;
     for (const auto& r : rows) {
       const double ue = std::sin(r[1]) * std::cos(r[2]) * F, ve = -std::cos(r[1]) * std::sin(r[2]) * F;
@@ -54,11 +56,14 @@ double run_and_measure(const std::string& name, const std::string& file, const s
 
 TEST(Overset, TaylorGreenOnAPatchConvergesAtSecondOrder) {
   const double single = run_and_measure("tg_single", "taylor_green.yaml", " --set flow.max_subiterations=60");
-  const double coarse = run_and_measure("tg_overset", "taylor_green_overset.yaml", " --set flow.max_subiterations=30");
-  const double fine = run_and_measure("tg_overset_fine", "taylor_green_overset.yaml",
-                                      kFine + " --set 'grid.blocks[1].dims=[49,49,3]' --set "
-                                              "'grid.blocks[1].cartesian.extent_max=[4.3,4.3,0.19634954084936207]' --set "
-                                              "flow.max_subiterations=60");
+  const double coarse =
+      run_and_measure("tg_overset", "taylor_green_overset.yaml", " --set flow.max_subiterations=30");
+  const double fine =
+      run_and_measure("tg_overset_fine", "taylor_green_overset.yaml",
+                      kFine +
+                          " --set 'grid.blocks[1].dims=[49,49,3]' --set "
+                          "'grid.blocks[1].cartesian.extent_max=[4.3,4.3,0.19634954084936207]' --set "
+                          "flow.max_subiterations=60");
   EXPECT_LT(coarse, 2e-2);
   EXPECT_LT(coarse, 2.0 * single);
   EXPECT_LT(fine, 6e-3);
@@ -70,4 +75,36 @@ TEST(Overset, TaylorGreenWithATurningPatch) {
                                      " --set flow.max_subiterations=30 --set "
                                      "'grid.blocks[1].motion.angular_velocity=[0,0,0.5]'");
   EXPECT_LT(err, 2.5e-2);
+}
+
+// Steady flow past a sphere at Re = 100 (cases/validation/sphere_re100.yaml: O-grid 41 x 25 x 25 overset
+// on a 61 x 41 x 41 box, the coarse grid the suite can afford, about 2 minutes). Published: C_D = 1.09,
+// L_s / D = 0.87 (method.md E.2; the project's acceptance there is 3% and 0.05, for a converged grid).
+// Measured on this grid: C_D = 1.135 (+4.1%), L_s / D = 0.744, side forces below 1e-5 of the drag.
+// Tolerances for this grid: C_D within 6%, L_s / D within 0.2, side forces below 1e-3 of the drag.
+TEST(Overset, SphereAtReynolds100) {
+  const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / "sphere_re100";
+  fs::remove_all(out);
+  std::string log;
+  const std::string cmd = std::string(FREEFLIGHT_BINARY) + " " + FREEFLIGHT_SOURCE_DIR +
+                          "/cases/validation/sphere_re100.yaml -q --output " + out.string();
+  ASSERT_EQ(freeflight::test::run_command(cmd, log), 0) << log;
+  const auto f = freeflight::test::read_csv_rows(out / "forces.csv");  // step,t,block,Fx,Fy,Fz,Fpx,...
+  ASSERT_FALSE(f.empty());
+  const auto& last = f.back();
+  const double cd = last[3] / (0.5 * std::numbers::pi / 4.0);
+  const auto wake = freeflight::test::read_csv_rows(out / "lines" / "wake.csv");  // s,x,y,z,p,u,v,w
+  double ls = -1.0;
+  for (std::size_t m = 1; m < wake.size(); ++m) {
+    if (wake[m - 1][5] < 0 && wake[m][5] >= 0) {
+      const double x0 = wake[m - 1][1] + (wake[m][1] - wake[m - 1][1]) * (-wake[m - 1][5]) / (wake[m][5] - wake[m - 1][5]);
+      ls = x0 - 0.5;
+      break;
+    }
+  }
+  std::printf("sphere Re = 100: C_D = %.4f (published 1.09, %+.1f%%), pressure part %.4f, L_s/D = %.3f (published 0.87)\n",
+              cd, 100 * (cd / 1.09 - 1), last[6] / (0.5 * std::numbers::pi / 4.0), ls);
+  EXPECT_NEAR(cd, 1.09, 0.06 * 1.09);
+  EXPECT_NEAR(ls, 0.87, 0.2);
+  EXPECT_LT(std::hypot(last[4], last[5]), 1e-3 * last[3]);
 }

@@ -102,7 +102,7 @@ struct FlowConfig {
     v("max_subiterations", max_subiterations, "", Rule::at_least(1),
       "Most pseudo-time sub-iterations per physical step.");
     v("residual_drop", residual_drop, "", Rule::open(0.0, 1.0),
-      "Sub-iterations stop when the residual L2 norm has fallen by this factor ...");
+      "Sub-iterations stop when the residual L2 norm has fallen by this factor from its largest value in the step ...");
     v("divergence_tolerance", divergence_tolerance, "", Rule::positive(),
       "... and max |div u| (non-dimensional) is below this.");
     v("muscl_kappa", muscl_kappa, "", Rule::range(-1.0, 1.0),
@@ -116,7 +116,7 @@ struct FlowConfig {
     v("steady_max_iterations", steady_max_iterations, "", Rule::at_least(1),
       "Steady mode: most pseudo-time iterations.");
     v("steady_tolerance", steady_tolerance, "", Rule::positive(),
-      "Steady mode: stop when the residual L2 norm, relative to its first value, is below this.");
+      "Steady mode: stop when the residual L2 norm, relative to its largest value, is below this (every block).");
     v("initial_condition", initial_condition, "", Rule::one_of({"uniform", "taylor_green"}),
       "`uniform`: initial_velocity and initial_pressure everywhere; `taylor_green`: the 2-D Taylor-Green vortex "
       "u = sin x cos y, v = -cos x sin y, p = (cos 2x + cos 2y)/4 (the periodic box [0, 2 pi]^2).");

@@ -85,10 +85,15 @@ struct Coupling {
 struct IterationStats {
   int iterations = 0;
   std::array<double, 4> residual{};  ///< RMS of R*/V per equation (p, u, v, w) at the last iteration
-  double relative_residual = 0.0;    ///< L2 of R*/V at the last iteration over that of the first
+  double relative_residual = 0.0;    ///< L2 of R*/V at the last iteration over its largest in the step
   double max_divergence = 0.0;       ///< max |div u| (the continuity residual / beta V)
   std::array<int, 3> worst{};        ///< where the divergence is largest
   bool converged = false;
+};
+
+/// The references of a step's (or a steady solve's) residual norms: its first and its largest so far.
+struct ResidualScale {
+  double first = 0.0, peak = 0.0;
 };
 
 /// Solver state on one block.
@@ -132,12 +137,12 @@ class BlockSolver {
   IterationStats step(double dt, double t_new);
 
   /// The parts of step() for blocks stepped together (overset): begin_step sets the new time level's
-  /// boundary values; subiteration(it, first) is one pseudo-time iteration (it from 1; `first` keeps
-  /// the step's first norm) with its norms, throwing core::DivergedError like step(); converged()
+  /// boundary values; subiteration(it, scale) is one pseudo-time iteration (it from 1; `scale` keeps
+  /// the step's norms) with its norms, throwing core::DivergedError like step(); converged()
   /// applies step()'s test; end_step shifts the time levels. begin_steady() starts pseudo-time only.
   void begin_step(double dt, double t_new);
   void begin_steady();
-  IterationStats subiteration(int it, double& first) { return measured_iteration(it, first); }
+  IterationStats subiteration(int it, ResidualScale& scale) { return measured_iteration(it, scale); }
   bool converged(const IterationStats& s) const {
     return s.relative_residual < m_p.residual_drop && s.max_divergence < m_p.divergence_tolerance;
   }
@@ -150,6 +155,12 @@ class BlockSolver {
   /// Sets the state at a point at every time level: a hole point the moving grids have uncovered.
   void set_point_all_levels(int i, int j, int k, const State& q);
   const grid::Block& block() const { return m_block; }
+  /// The metric vector S_dir at a point where the block is now (it turns with a moving block; the
+  /// block's own metrics stay those of its first position).
+  Vec3 area_vector(int dir, int i, int j, int k) const {
+    const std::size_t n = m_block.index(i, j, k);
+    return {m_S[dir][0][n], m_S[dir][1][n], m_S[dir][2][n]};
+  }
   std::vector<std::int8_t>& iblank() { return m_iblank; }
   const std::vector<std::int8_t>& iblank() const { return m_iblank; }
   /// Component c (p, u, v, w) of the current (level 0) or previous (level 1) time level at the real
@@ -177,7 +188,7 @@ class BlockSolver {
   IterationStats iterate();
   /// One iteration with its norms relative to the first (`first`, set at it = 1); throws
   /// core::DivergedError on a non-finite residual or a blow-up.
-  IterationStats measured_iteration(int it, double& first);
+  IterationStats measured_iteration(int it, ResidualScale& scale);
   void lusgs();
   bool active(int i, int j, int k) const { return m_active[m_block.index(i, j, k)] != 0; }
 

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 
 #include "freeflight/grid/generators.hpp"
@@ -37,9 +36,13 @@ grid::Block turned_patch(int n) {
   return b;
 }
 
-std::array<Face, 6> all(Face f) { return {f, f, f, f, f, f}; }
+std::array<Face, 6> all(Face f) {
+  return {f, f, f, f, f, f};
+}
 
-double linear(const Vec3& x) { return 0.7 + 1.3 * x.x() - 2.1 * x.y() + 0.4 * x.z(); }
+double linear(const Vec3& x) {
+  return 0.7 + 1.3 * x.x() - 2.1 * x.y() + 0.4 * x.z();
+}
 
 /// The largest error of a linear field interpolated at every receiver, and whether every solved
 /// point's stencil sees only solved or interpolated points.
@@ -47,7 +50,8 @@ double receiver_error(const std::vector<overset::BlockView>& v, const overset::C
   double worst = 0.0;
   for (const auto& r : c.receivers) {
     const grid::Block& D = *v[static_cast<std::size_t>(r.donor.block)].block;
-    const double f = overset::interpolate(r.donor, [&](int i, int j, int k) { return linear(D.point(i, j, k)); });
+    const double f =
+        overset::interpolate(r.donor, [&](int i, int j, int k) { return linear(D.point(i, j, k)); });
     const Vec3 x = v[static_cast<std::size_t>(r.block)].block->point(r.point[0], r.point[1], r.point[2]);
     worst = std::max(worst, std::abs(f - linear(x)));
   }
@@ -82,7 +86,8 @@ TEST(Overset, PatchInABoxIsConnectedAndLinearFieldsInterpolateExactly) {
         if (c.iblank[0][bg.index(i, j, k)] != overset::kField) continue;
         for (const auto& s : overset::stencil()) {
           const int a = i + s[0], b = j + s[1], e = k + s[2];
-          if (a < 0 || b < 0 || e < 0 || a >= bg.dims().ni || b >= bg.dims().nj || e >= bg.dims().nk) continue;
+          if (a < 0 || b < 0 || e < 0 || a >= bg.dims().ni || b >= bg.dims().nj || e >= bg.dims().nk)
+            continue;
           ASSERT_NE(c.iblank[0][bg.index(a, b, e)], overset::kHole) << i << " " << j << " " << k;
         }
       }
@@ -97,8 +102,8 @@ TEST(Overset, SphereIsCutOutOfTheBackgroundAndItsOuterLayersAreInterpolated) {
   ASSERT_TRUE(overset::encloses_solid(v[1]));
   const overset::Solid solid(sphere);
   EXPECT_NEAR(solid.winding(Vec3(0.0, 0.0, 0.0)), 1.0, 1e-9);
-  EXPECT_NEAR(solid.winding(Vec3(0.1, -0.2, 0.4)), 1.0, 1e-9);   // near the pole, inside
-  EXPECT_NEAR(solid.winding(Vec3(0.0, 0.01, 0.6)), 0.0, 1e-9);   // beyond the pole, outside
+  EXPECT_NEAR(solid.winding(Vec3(0.1, -0.2, 0.4)), 1.0, 1e-9);  // near the pole, inside
+  EXPECT_NEAR(solid.winding(Vec3(0.0, 0.01, 0.6)), 0.0, 1e-9);  // beyond the pole, outside
   EXPECT_NEAR(solid.winding(Vec3(1.0, 1.0, 1.0)), 0.0, 1e-9);
   const auto c = overset::connect(v);
   ASSERT_TRUE(c.problems.empty()) << c.problems.front().what << " in block " << c.problems.front().block;
@@ -148,7 +153,8 @@ TEST(Overset, PointsOnTheAxisOfAnOGridAreFoundInCellsAcrossTheAxis) {
     ASSERT_TRUE(d.has_value()) << z;
     // A cell across the axis: all its corners on the first (or last) ring of nodes.
     for (const auto& q : d->nodes) EXPECT_EQ(q[1], z > 0 ? 0 : sphere.dims().nj - 1);
-    const Vec3 x = overset::interpolate(*d, [&](int i, int j, int k) -> Vec3 { return sphere.point(i, j, k); });
+    const Vec3 x =
+        overset::interpolate(*d, [&](int i, int j, int k) -> Vec3 { return sphere.point(i, j, k); });
     EXPECT_LT((x - Vec3(0.0, 0.0, z)).norm(), 1e-9);
   }
   EXPECT_FALSE(f.find(Vec3(0.0, 0.0, 0.3)).has_value());  // inside the sphere
