@@ -14,6 +14,7 @@
 #include "freeflight/core/logger.hpp"
 #include "freeflight/core/progress.hpp"
 #include "freeflight/core/signals.hpp"
+#include "freeflight/app/flow_parts.hpp"
 #include "freeflight/app/snapshots.hpp"
 #include "freeflight/io/snapshot.hpp"
 #include "freeflight/flow/solver.hpp"
@@ -26,37 +27,6 @@
 
 namespace freeflight::app {
 namespace {
-
-flow::FaceBc face_bc(const config::BoundaryConfig& b, const std::string& where) {
-  flow::FaceBc f;
-  const std::string& t = b.type;
-  if (t == "wall") f.type = flow::BcType::kWall;
-  else if (t == "farfield") f.type = flow::BcType::kFarfield;
-  else if (t == "inlet") f.type = flow::BcType::kInlet;
-  else if (t == "outlet") f.type = flow::BcType::kOutlet;
-  else if (t == "slip" || t == "symmetry") f.type = flow::BcType::kSlip;
-  else if (t == "periodic") f.type = flow::BcType::kPeriodic;
-  else if (t == "overset") f.type = flow::BcType::kOverset;
-  else if (t == "axis") f.type = flow::BcType::kAxis;
-  else
-    throw core::InputError(fmt::format("{}: boundary type '{}' is not implemented yet in the flow solver", where, t));
-  f.velocity = flow::Vec3(b.velocity[0], b.velocity[1], b.velocity[2]);
-  f.pressure = b.pressure;
-  f.angular_frequency = b.angular_frequency;
-  return f;
-}
-
-overset::Face face_role(const std::string& type) {
-  if (type == "wall") return overset::Face::kWall;
-  if (type == "overset") return overset::Face::kOverset;
-  if (type == "axis") return overset::Face::kAxis;
-  return overset::Face::kOther;
-}
-
-using Solvers = std::vector<std::unique_ptr<flow::BlockSolver>>;
-
-/// Where a sample point takes its value: a cell of one block (this rank's part of it) and weights.
-using Locator = std::function<std::optional<std::pair<int, overset::Donor>>(const flow::Vec3&)>;
 
 /// Interpolation of the solution at fixed points. In a decomposed run each point is taken from the
 /// lowest rank whose part (with one ghost cell towards its upper neighbours) holds it.
@@ -200,9 +170,6 @@ class Probes {
 
 using grid::real_points;
 
-constexpr const char* kVar[4] = {"p", "u", "v", "w"};
-constexpr const char* kVarUnits[4] = {"rho u_ref^2 (non-dimensional pressure)", "u_ref", "u_ref", "u_ref"};
-
 /// One snapshot of a flow run: the header, each block's coordinates, the solution at both time
 /// levels, iblank and the vorticity (for ParaView). `parts[b]`: this rank's hyperslab of block b.
 void write_flow_snapshot(SnapshotSeries& series, const Solvers& solvers, const std::vector<io::Hyperslab>& parts,
@@ -213,133 +180,12 @@ void write_flow_snapshot(SnapshotSeries& series, const Solvers& solvers, const s
     io::SnapshotWriter w(path);
     w.info(info);
     w.attribute("/", "blocks", blocks);
-    for (std::size_t n = 0; n < solvers.size(); ++n) {
-      const flow::BlockSolver& s = *solvers[n];
-      const io::Hyperslab& part = parts[n];
-      const grid::Block& b = s.block();
-      const std::string g = "blocks/" + b.name();
-      w.field(g, "x", part, real_points(b, b.x()), "L_ref");
-      w.field(g, "y", part, real_points(b, b.y()), "L_ref");
-      w.field(g, "z", part, real_points(b, b.z()), "L_ref");
-      for (int c = 0; c < 4; ++c) {
-        w.field(g, kVar[c], part, s.real_values(0, c), kVarUnits[c]);
-        w.field(g, std::string(kVar[c]) + "_previous", part, s.real_values(1, c), kVarUnits[c]);
-      }
-      std::vector<std::int8_t> ib;
-      ib.reserve(part.size());
-      for (int k = 0; k < b.dims().nk; ++k)
-        for (int j = 0; j < b.dims().nj; ++j)
-          for (int i = 0; i < b.dims().ni; ++i) ib.push_back(s.iblank()[b.index(i, j, k)]);
-      w.field(g, "iblank", part, ib, "1 field point, 0 hole, -1 fringe receiver");
-      const auto vort = s.vorticity();
-      for (int c = 0; c < 3; ++c) w.field(g, fmt::format("vorticity_{}", "xyz"[c]), part, vort[c], "u_ref / L_ref");
-      io::XdmfBlock xb;
-      xb.name = b.name();
-      xb.dims = part.global;
-      xb.scalars = {"p", "iblank"};
-      xb.vectors = {{"velocity", {"u", "v", "w"}}, {"vorticity", {"vorticity_x", "vorticity_y", "vorticity_z"}}};
-      xdmf.push_back(xb);
-    }
+    xdmf = write_blocks(w, solvers, parts);
     w.commit();
   }
   series.add(info.step, info.time, xdmf);
   core::logger().info("snapshot written: {} (step {}, t = {:.6g})", path, info.step, info.time);
 }
-
-/// The overset coupling of several blocks on one rank: the connectivity of the blocks as they are
-/// now, and the fringe values it interpolates into each block's receivers.
-class OversetCoupling {
- public:
-  OversetCoupling(const config::CaseConfig& c, std::size_t blocks) {
-    for (std::size_t n = 0; n < blocks; ++n) {
-      const auto& bs = c.grid->blocks[n].boundaries;
-      const config::BoundaryConfig* f[6] = {&bs.imin, &bs.imax, &bs.jmin, &bs.jmax, &bs.kmin, &bs.kmax};
-      overset::BlockView v;
-      for (int m = 0; m < 6; ++m) v.faces[static_cast<std::size_t>(m)] = face_role(f[m]->type);
-      m_views.push_back(v);
-    }
-  }
-  void attach(Solvers* s) { m_solvers = s; }
-  /// Connects the blocks where they are now and hands each solver its iblank; a hole the motion has
-  /// uncovered starts from its donor's values. Throws core::InputError when the system cannot be
-  /// connected, naming the first points. `when` names the moment ("at the start", "step 12").
-  void rebuild(const std::string& when) {
-    const bool first = m_conn.iblank.empty();
-    for (std::size_t n = 0; n < m_views.size(); ++n) m_views[n].block = &(*m_solvers)[n]->block();
-    overset::Options o;
-    if (!first) o.previous = &m_conn.iblank;
-    m_conn = overset::connect(m_views, o);
-    ++m_generation;
-    if (!m_conn.problems.empty()) {
-      std::string list;
-      for (std::size_t m = 0; m < std::min<std::size_t>(m_conn.problems.size(), 5); ++m) {
-        const auto& pr = m_conn.problems[m];
-        list += fmt::format("\n  block '{}' point ({}, {}, {}) (1-based): {}", m_views[static_cast<std::size_t>(pr.block)].block->name(),
-                            pr.point[0] + 1, pr.point[1] + 1, pr.point[2] + 1, pr.what);
-      }
-      throw core::InputError(fmt::format(
-          "the overset grids cannot be connected {} ({} points):{}\nthe blocks must overlap by a few cells of the coarser "
-          "block, and a component's outer faces must lie inside another block (docs/overset.md)",
-          when, m_conn.problems.size(), list));
-    }
-    for (std::size_t n = 0; n < m_views.size(); ++n) (*m_solvers)[n]->iblank() = m_conn.iblank[n];
-    for (const auto& r : m_conn.revived) {
-      const flow::BlockSolver& d = *(*m_solvers)[static_cast<std::size_t>(r.donor.block)];
-      (*m_solvers)[static_cast<std::size_t>(r.block)]->set_point_all_levels(
-          r.point[0], r.point[1], r.point[2], overset::interpolate(r.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
-    }
-    if (first) {
-      for (const auto& line : overset::summary(m_views, m_conn)) core::logger().info("overset: {}", line);
-    }
-  }
-  /// Sets block b's receivers from their donors' current values (Coupling::fringe).
-  void fill(std::size_t b, flow::BlockSolver& self) const {
-    if (m_conn.first.empty()) return;
-    for (std::size_t r = m_conn.first[b]; r < m_conn.first[b + 1]; ++r) {
-      const auto& rec = m_conn.receivers[r];
-      const flow::BlockSolver& d = *(*m_solvers)[static_cast<std::size_t>(rec.donor.block)];
-      self.set_point(rec.point[0], rec.point[1], rec.point[2],
-                     overset::interpolate(rec.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
-    }
-  }
-  /// Where a sample point is read: the finest cell without a hole corner of any block.
-  Locator locator() const {
-    // The cell finders of the blocks where they are, remade after each rebuild (the blocks moved).
-    struct Cache {
-      long generation = -1;
-      std::vector<overset::CellFinder> finders;
-    };
-    auto cache = std::make_shared<Cache>();
-    return [this, cache](const flow::Vec3& x) -> std::optional<std::pair<int, overset::Donor>> {
-      if (cache->generation != m_generation) {
-        cache->finders.clear();
-        for (const auto& v : m_views) cache->finders.emplace_back(v);
-        cache->generation = m_generation;
-      }
-      std::optional<std::pair<int, overset::Donor>> best;
-      for (std::size_t n = 0; n < m_views.size(); ++n) {
-        auto d = cache->finders[n].find(x);
-        if (!d) continue;
-        const grid::Block& b = *m_views[n].block;
-        bool hole = false;
-        double vol = 0.0;
-        for (const auto& q : d->nodes) {
-          hole = hole || m_conn.iblank[n][b.index(q[0], q[1], q[2])] == overset::kHole;
-          vol += b.volume(q[0], q[1], q[2]);
-        }
-        d->volume = vol / 8.0;
-        if (!hole && (!best || d->volume < best->second.volume)) best = std::make_pair(static_cast<int>(n), *d);
-      }
-      return best;
-    };
-  }
-
- private:
-  std::vector<overset::BlockView> m_views;
-  overset::Connectivity m_conn;
-  long m_generation = 0;  ///< counts the rebuilds
-  Solvers* m_solvers = nullptr;
-};
 
 /// The prescribed motion of a block at time t, relative to its position at t = 0: displacement
 /// d = V f(t) and rotation angle Omega f(t) about `center` (fixed axis), f = t, or sin(omega t)/omega when
@@ -388,18 +234,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     }
   }
   const config::FlowConfig& fc = *c.flow;
-  flow::FlowParams p;
-  p.beta = fc.beta;
-  p.cfl = fc.cfl_tau;
-  p.nu = 1.0 / d.reynolds;
-  p.kappa = fc.muscl_kappa;
-  p.limiter = fc.limiter;
-  p.max_subiterations = static_cast<int>(fc.max_subiterations);
-  p.residual_drop = fc.residual_drop;
-  p.divergence_tolerance = fc.divergence_tolerance;
-  p.wall_pressure = fc.wall_pressure == "acceleration"    ? flow::WallPressure::kAcceleration
-                    : fc.wall_pressure == "zero_gradient" ? flow::WallPressure::kZeroGradient
-                                                          : flow::WallPressure::kExtrapolate;
+  const flow::FlowParams p = flow_params(fc, d.reynolds);
   Solvers solvers;
   std::vector<io::Hyperslab> parts(nblocks);
   std::unique_ptr<parallel::Halo> halo;
@@ -457,14 +292,11 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     locate = single_block_locator(*initial_part, extra);
   } else {
     ov = std::make_unique<OversetCoupling>(c, nblocks);
+    make_overset_solvers(c, blocks, p, *ov, solvers);
     for (std::size_t b = 0; b < nblocks; ++b) {
-      flow::Coupling coupling;
-      coupling.fringe = [o = ov.get(), b](flow::BlockSolver& self) { o->fill(b, self); };
-      solvers.push_back(std::make_unique<flow::BlockSolver>(blocks[b], fbc[b], p, coupling));
       const grid::Dims gn = blocks[b].dims();
       parts[b].global = parts[b].count = {gn.ni, gn.nj, gn.nk};
     }
-    ov->attach(&solvers);
   }
   core::PhaseTimers timers;
   std::vector<std::string> block_names;
@@ -488,17 +320,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     const io::SnapshotReader r(restart);
     check_restart(r, c, d, blocks_text);
     place(r.info().time, "at the snapshot's time");
-    // Twice with overset blocks: the second pass interpolates the receivers from restored donors.
-    for (int pass = 0; pass < (ov ? 2 : 1); ++pass)
-      for (std::size_t b = 0; b < nblocks; ++b) {
-        const std::string g = "blocks/" + blocks[b].name();
-        std::array<std::vector<double>, 4> current, previous;
-        for (int v = 0; v < 4; ++v) {
-          current[v] = r.field(g, kVar[v], parts[b]);
-          previous[v] = r.field(g, std::string(kVar[v]) + "_previous", parts[b]);
-        }
-        solvers[b]->restore(current, previous, r.info().time_levels, r.info().time);
-      }
+    read_blocks(r, solvers, parts, ov != nullptr);
     first_step = steady ? 0 : r.info().step;
     earlier_dir = std::filesystem::path(restart).parent_path().parent_path().string();
     log.info("restart from {}: step {}, t = {:.6g}, written by {} on {} rank{}", restart, r.info().step, r.info().time,
@@ -541,16 +363,9 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
                                     (std::filesystem::path(earlier_dir) / "flow_history.csv").string());
   }
   // Forces on the walls of the blocks that enclose a solid (an O-grid's kmin wall), about the origin.
-  std::vector<std::size_t> solid_blocks;
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    const auto& bs = c.grid->blocks[b].boundaries;
-    const config::BoundaryConfig* f[6] = {&bs.imin, &bs.imax, &bs.jmin, &bs.jmax, &bs.kmin, &bs.kmax};
-    overset::BlockView v{&blocks[b], {}};
-    for (int m = 0; m < 6; ++m) v.faces[static_cast<std::size_t>(m)] = face_role(f[m]->type);
-    if (overset::encloses_solid(v)) solid_blocks.push_back(b);
-  }
+  const std::vector<std::size_t> solids = solid_blocks(c, blocks);
   std::unique_ptr<io::CsvWriter> force_csv;
-  if (parallel::world_rank() == 0 && !solid_blocks.empty()) {
+  if (parallel::world_rank() == 0 && !solids.empty()) {
     const std::string path = (std::filesystem::path(out_dir) / "forces.csv").string();
     const std::vector<std::string> columns{"step", "t", "block", "Fx", "Fy", "Fz", "Fpx", "Fpy", "Fpz",
                                            "Mx", "My", "Mz", "area"};
@@ -564,7 +379,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
                                       (std::filesystem::path(earlier_dir) / "forces.csv").string());
   }
   auto force_rows = [&](std::int64_t step, double t, bool to_csv, bool log_them) {
-    for (std::size_t b : solid_blocks) {
+    for (std::size_t b : solids) {
       const forces::Wrench w = forces::integrate(*solvers[b], 4, p.nu, flow::Vec3::Zero());
       const flow::Vec3 F = w.force();
       if (force_csv && to_csv) {
@@ -663,14 +478,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
       try {
         core::PhaseTimers::Scope scope(timers, "flow");
         if (moving) place(t, fmt::format("at step {} (t = {:.6g})", n, t));
-        for (auto& s : solvers) s->begin_step(d.dt, t);
-        std::vector<flow::ResidualScale> first(nblocks);
-        for (int it = 1; it <= p.max_subiterations; ++it) {
-          bool conv = false;
-          st = iterate_all(it, first, conv, 0.0);
-          if (conv) break;
-        }
-        for (auto& s : solvers) s->end_step();
+        st = step_blocks(solvers, d.dt, t, p.max_subiterations);
         check_finite(fmt::format("step {}", n));
       } catch (const core::DivergedError& e) {
         throw core::DivergedError(fmt::format("step {} (t = {:.6g}): {}{}", n, t, e.what(),

@@ -228,7 +228,8 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
   Connectivity out;
   out.iblank.resize(nb);
   out.counts.resize(nb);
-  std::vector<std::vector<char>> solid(nb), forced(nb), covered(nb);
+  std::vector<std::vector<char>> solid(nb), forced(nb), covered(nb), at_wall(nb);
+  std::vector<std::vector<short>> owner(nb);  ///< the block whose solid holds a solid point
   std::vector<std::optional<Solid>> solids(nb);
   std::vector<CellFinder> finders;
   finders.reserve(blocks.size());
@@ -241,6 +242,8 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
     const grid::Block& B = *blocks[b].block;
     const grid::Dims n = B.dims();
     solid[b].assign(B.size(), 0);
+    at_wall[b].assign(B.size(), 0);
+    owner[b].assign(B.size(), -1);
     forced[b].assign(B.size(), 0);
     covered[b].assign(B.size(), 0);
     out.iblank[b].assign(B.size(), kField);
@@ -257,7 +260,7 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
           }
           const Vec3 x = B.point(i, j, k);
           for (int D = 0; D < nb; ++D)
-            if (D != b && solids[D] && solids[D]->inside(x)) solid[b][p] = 1;
+            if (D != b && solids[D] && solids[D]->inside(x)) solid[b][p] = 1, owner[b][p] = static_cast<short>(D);
         }
   }
   // Candidate donors of every point (rule 3's cells and rule 5's choice).
@@ -323,6 +326,44 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
           }
         }
   }
+  // Rule 6: a solid point a solved stencil reaches (where a component's solid cuts another component
+  // grid's solved region, e.g. a wing root in the body) takes the state of the nearest wall node of the
+  // solid: the no-slip velocity and the wall pressure.
+  for (int b = 0; b < nb; ++b) {
+    const grid::Block& B = *blocks[b].block;
+    const grid::Dims n = B.dims();
+    auto& ib = out.iblank[b];
+    for (int k = 0; k < n.nk; ++k)
+      for (int j = 0; j < n.nj; ++j)
+        for (int i = 0; i < n.ni; ++i) {
+          const std::size_t p = B.index(i, j, k);
+          if (!solid[b][p]) continue;
+          for (const auto& s : stencil()) {
+            std::array<int, 3> q{i + s[0], j + s[1], k + s[2]};
+            if (wrap(blocks[b], q) && ib[B.index(q[0], q[1], q[2])] == kField) {
+              at_wall[b][p] = 1;
+              break;
+            }
+          }
+        }
+    for (std::size_t p = 0; p < B.size(); ++p)
+      if (at_wall[b][p]) ib[p] = kFringe;
+  }
+  auto nearest_wall_node = [&](int D, const Vec3& x) {
+    const grid::Block& DB = *blocks[D].block;
+    const grid::Dims n = DB.dims();
+    Donor d;
+    d.block = D;
+    double best = 1e300;
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i + 1 < n.ni; ++i) {
+        const double r = (DB.point(i, j, 0) - x).squaredNorm();
+        if (r < best) best = r, d.nodes.fill({i, j, 0});
+      }
+    d.weights.fill(0.0);
+    d.weights[0] = 1.0;
+    return d;
+  };
   // Rule 5: among the cells without a hole corner, those with only field corners, then the finest.
   auto choose = [&](int b, std::size_t p) -> const Candidate* {
     const Candidate* best = nullptr;
@@ -378,6 +419,11 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
             continue;
           }
           ++out.counts[b].fringe;
+          if (at_wall[b][p]) {
+            ++out.counts[b].wall;
+            out.receivers.push_back({b, {i, j, k}, nearest_wall_node(owner[b][p], B.point(i, j, k))});
+            continue;
+          }
           const Candidate* best = choose(b, p);
           if (!best) {
             out.problems.push_back(
@@ -398,8 +444,9 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
 std::vector<std::string> summary(const std::vector<BlockView>& blocks, const Connectivity& c) {
   std::vector<std::string> out;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    out.push_back(fmt::format("{}: {} field, {} fringe, {} hole points", blocks[b].block->name(),
-                              c.counts[b].field, c.counts[b].fringe, c.counts[b].hole));
+    out.push_back(fmt::format("{}: {} field, {} fringe ({} of them inside a solid, from its wall), {} hole points",
+                              blocks[b].block->name(), c.counts[b].field, c.counts[b].fringe, c.counts[b].wall,
+                              c.counts[b].hole));
   }
   return out;
 }

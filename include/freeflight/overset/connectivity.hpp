@@ -13,6 +13,9 @@
 //     direction, +-1 diagonally for the viscous cross terms) reaches it, else a hole.
 //  5. Each receiver takes the finest cell of another block without a hole corner (cells whose corners
 //     are all field points first).
+//  6. A solid point that a solved stencil reaches (a wing root inside the body, a component grid too
+//     thin for the background's spacing) is a receiver of the nearest wall node of the solid: the
+//     no-slip velocity and the wall pressure (zeroth order; the summary counts them).
 // What cannot be connected (a receiver without a donor, a field stencil reaching a hole) is listed,
 // not thrown: the caller names it to the user.
 #pragma once
@@ -71,6 +74,7 @@ struct Problem {
 /// Point counts of one block (real points, periodic seams counted twice).
 struct Counts {
   long long field = 0, fringe = 0, hole = 0;
+  long long wall = 0;  ///< of the fringe points: inside a solid, set from its nearest wall node (rule 6)
 };
 
 /// The result of connect().

@@ -160,3 +160,29 @@ TEST(Overset, PointsOnTheAxisOfAnOGridAreFoundInCellsAcrossTheAxis) {
   EXPECT_FALSE(f.find(Vec3(0.0, 0.0, 0.3)).has_value());  // inside the sphere
   EXPECT_FALSE(f.find(Vec3(0.0, 0.0, 2.5)).has_value());  // outside the grid
 }
+
+TEST(Overset, SolidPointsASolvedStencilReachesTakeTheNearestWallNode) {
+  // A sphere grid too thin (0.1 thick) for the background's spacing (0.1) to wrap the hole in two
+  // layers of covered points: rule 6 sets the solid points next to the solved region from the wall.
+  const grid::Block bg = cartesian("background", 41, -2.0, 2.0);
+  grid::Block sphere = grid::make_sphere("sphere", {25, 17, 5}, 2, 0.5, 0.6, 0.02);
+  sphere.compute_metrics();
+  std::array<Face, 6> sf{Face::kOther, Face::kOther, Face::kAxis, Face::kAxis, Face::kWall, Face::kOverset};
+  std::vector<overset::BlockView> v{{&bg, all(Face::kOther)}, {&sphere, sf}};
+  const auto c = overset::connect(v);
+  ASSERT_TRUE(c.problems.empty()) << c.problems.front().what;
+  ASSERT_GT(c.counts[0].wall, 0);
+  long long walls = 0;
+  for (const auto& r : c.receivers) {
+    const Vec3 x = bg.point(r.point[0], r.point[1], r.point[2]);
+    if (r.block != 0 || r.donor.nodes[0] != r.donor.nodes[7]) continue;  // a cell, not a wall node
+    ++walls;
+    // The donor is the nearest wall node: on the sphere (r = 0.5), within one surface cell of x's direction.
+    EXPECT_LT(x.norm(), 0.5);
+    EXPECT_EQ(r.donor.weights[0], 1.0);
+    const Vec3 w = sphere.point(r.donor.nodes[0][0], r.donor.nodes[0][1], r.donor.nodes[0][2]);
+    EXPECT_NEAR(w.norm(), 0.5, 1e-12);
+    EXPECT_LT((w - 0.5 * x.normalized()).norm(), 0.15);
+  }
+  EXPECT_EQ(walls, c.counts[0].wall);
+}
