@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # The demonstration: installs what is missing, builds, and runs the default demo.
-# For now (the flier's flow needs the overset coupling, not built yet) it
+# It
 #   1. integrates the torque-free rigid body (the intermediate-axis flip) and prints its flips,
 #   2. exports the wing kinematics of the paper's Case 1 and Case 2 and draws Figs. 4 and 5,
 #   3. solves the lid-driven cavity at Re = 100 and compares it with Ghia et al. (about a minute),
 #   4. runs the Taylor-Green vortex and Stokes' plate against their exact solutions (half a minute),
 #      stopping and restarting Stokes' plate from a snapshot on the way,
 #   5. runs the paper's tethered -> free-flight restart workflow without the fluid (a second),
-#   6. validates the fruit-fly hover Case 2 and prints its derived quantities (u_ref, Re, k, memory).
-# Later versions run the coarse fruit-fly hover itself.
+#   6. runs the fly in the fluid on a coarse grid (8 steps per cycle: a software demonstration, not a
+#      physical one), tethered for one cycle and then released from its snapshot (seconds),
+#   7. runs the Taylor-Green vortex with an overset patch turning over the box (seconds),
+#   8. validates the fruit-fly hover Case 2 and prints its derived quantities (u_ref, Re, k, memory).
+# The sphere at Re = 100 (2 minutes) and the fly's full tethered phase (hours) are left to the user:
+#   build/bin/freeflight cases/validation/sphere_re100.yaml; build/bin/freeflight cases/drosophila/tethered.yaml
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -56,6 +60,22 @@ mpiexec -n 1 "$ff" cases/drosophila/tethered.yaml --output "$out/tethered" --set
 mpiexec -n 1 "$ff" cases/drosophila/case1.yaml --output "$out/case1" --set dynamics.aerodynamics=none \
   --restart "$out/tethered/snapshots/snapshot_00002000.h5" 2>&1 | grep -E "restart|phase=|done"
 
-echo "== 6. fruit-fly hover Case 2: validate and print derived quantities (dry run) =="
+echo "== 6. the fly in the fluid, coarse: one tethered cycle, then free flight from its snapshot =="
+coarse=(--set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,29,21]'
+        --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]'
+        --set output.snapshots.every_steps=8)
+mpiexec -n 1 "$ff" cases/drosophila/tethered.yaml --output "$out/fly_tethered" "${coarse[@]}" \
+  --set 'phases=[{name: tethered, mode: tethered, until_cycle: 1}]' 2>&1 | grep -E "overset:|snapshot written"
+mpiexec -n 1 "$ff" cases/drosophila/tethered.yaml --output "$out/fly_free" "${coarse[@]}" --set time.steps=16 \
+  --set 'phases=[{name: tethered, mode: tethered, until_cycle: 1}, {name: free, mode: free, until_cycle: 2}]' \
+  --restart "$out/fly_tethered/snapshots/snapshot_00000008.h5" 2>&1 | grep -E "restart from|phase=|done"
+
+echo "== 7. Taylor-Green with an overset patch turning over the box =="
+mpiexec -n 1 "$ff" cases/validation/taylor_green_overset.yaml --output "$out/taylor_green_overset" --quiet \
+  --set 'grid.blocks[1].motion.angular_velocity=[0,0,0.5]' --set flow.max_subiterations=30
+/usr/bin/python3 scripts/plot_validation.py taylor_green_line "$out/taylor_green_overset" \
+  --out "$out/figures/taylor_green_overset.png"
+
+echo "== 8. fruit-fly hover Case 2: validate and print derived quantities (dry run) =="
 mpiexec -n 1 "$ff" cases/drosophila/case2.yaml --dry-run --output "$out/case2"
 echo "run-demo.sh: done; outputs in $out"

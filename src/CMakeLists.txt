@@ -55,7 +55,7 @@ freeflight_module(io
   PRIVATE_DEPS HDF5::HDF5 MPI::MPI_C)
 
 freeflight_module(app
-  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp app/grids.cpp app/flow_run.cpp app/flow_parts.cpp app/snapshots.cpp
+  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp app/grids.cpp app/flow_run.cpp app/flow_parts.cpp app/flier_run.cpp app/snapshots.cpp
   DEPS freeflight::core freeflight::parallel freeflight::config freeflight::kinematics freeflight::dynamics
        freeflight::grid freeflight::flow freeflight::overset freeflight::forces freeflight::io
   PRIVATE_DEPS CLI11::CLI11 yaml-cpp)

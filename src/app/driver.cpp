@@ -164,6 +164,7 @@ int run(const CliOptions& options) {
     return run_without_fluid(cfg, derived, out_dir, blocks, options.restart);
   }
   if (cfg.case_.type == "flow") return run_flow(cfg, derived, blocks, out_dir, options.restart);
+  if (cfg.case_.type == "flier") return run_flier_in_fluid(cfg, derived, out_dir, blocks, options.restart);
   throw core::InputError(fmt::format(
       "running '{}' cases with the flow solver is not implemented yet in freeflight {} (this version runs "
       "rigid_body cases, fliers with dynamics.aerodynamics none or constant, and `freeflight kinematics`; "

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "freeflight/core/error.hpp"
 #include "freeflight/core/logger.hpp"
@@ -13,16 +14,25 @@ namespace freeflight::app {
 flow::FaceBc face_bc(const config::BoundaryConfig& b, const std::string& where) {
   flow::FaceBc f;
   const std::string& t = b.type;
-  if (t == "wall") f.type = flow::BcType::kWall;
-  else if (t == "farfield") f.type = flow::BcType::kFarfield;
-  else if (t == "inlet") f.type = flow::BcType::kInlet;
-  else if (t == "outlet") f.type = flow::BcType::kOutlet;
-  else if (t == "slip" || t == "symmetry") f.type = flow::BcType::kSlip;
-  else if (t == "periodic") f.type = flow::BcType::kPeriodic;
-  else if (t == "overset") f.type = flow::BcType::kOverset;
-  else if (t == "axis") f.type = flow::BcType::kAxis;
+  if (t == "wall")
+    f.type = flow::BcType::kWall;
+  else if (t == "farfield")
+    f.type = flow::BcType::kFarfield;
+  else if (t == "inlet")
+    f.type = flow::BcType::kInlet;
+  else if (t == "outlet")
+    f.type = flow::BcType::kOutlet;
+  else if (t == "slip" || t == "symmetry")
+    f.type = flow::BcType::kSlip;
+  else if (t == "periodic")
+    f.type = flow::BcType::kPeriodic;
+  else if (t == "overset")
+    f.type = flow::BcType::kOverset;
+  else if (t == "axis")
+    f.type = flow::BcType::kAxis;
   else
-    throw core::InputError(fmt::format("{}: boundary type '{}' is not implemented yet in the flow solver", where, t));
+    throw core::InputError(
+        fmt::format("{}: boundary type '{}' is not implemented yet in the flow solver", where, t));
   f.velocity = flow::Vec3(b.velocity[0], b.velocity[1], b.velocity[2]);
   f.pressure = b.pressure;
   f.angular_frequency = b.angular_frequency;
@@ -81,19 +91,22 @@ void OversetCoupling::rebuild(const std::string& when) {
     std::string list;
     for (std::size_t m = 0; m < std::min<std::size_t>(m_conn.problems.size(), 5); ++m) {
       const auto& pr = m_conn.problems[m];
-      list += fmt::format("\n  block '{}' point ({}, {}, {}) (1-based): {}", m_views[static_cast<std::size_t>(pr.block)].block->name(),
-                          pr.point[0] + 1, pr.point[1] + 1, pr.point[2] + 1, pr.what);
+      list += fmt::format("\n  block '{}' point ({}, {}, {}) (1-based): {}",
+                          m_views[static_cast<std::size_t>(pr.block)].block->name(), pr.point[0] + 1,
+                          pr.point[1] + 1, pr.point[2] + 1, pr.what);
     }
-    throw core::InputError(fmt::format(
-        "the overset grids cannot be connected {} ({} points):{}\nthe blocks must overlap by a few cells of the coarser "
-        "block, and a component's outer faces must lie inside another block (docs/overset.md)",
-        when, m_conn.problems.size(), list));
+    throw core::InputError(
+        fmt::format("the overset grids cannot be connected {} ({} points):{}\nthe blocks must overlap by a "
+                    "few cells of the coarser "
+                    "block, and a component's outer faces must lie inside another block (docs/overset.md)",
+                    when, m_conn.problems.size(), list));
   }
   for (std::size_t n = 0; n < m_views.size(); ++n) (*m_solvers)[n]->iblank() = m_conn.iblank[n];
   for (const auto& r : m_conn.revived) {
     const flow::BlockSolver& d = *(*m_solvers)[static_cast<std::size_t>(r.donor.block)];
     (*m_solvers)[static_cast<std::size_t>(r.block)]->set_point_all_levels(
-        r.point[0], r.point[1], r.point[2], overset::interpolate(r.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
+        r.point[0], r.point[1], r.point[2],
+        overset::interpolate(r.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
   }
   if (first) {
     for (const auto& line : overset::summary(m_views, m_conn)) core::logger().info("overset: {}", line);
@@ -141,7 +154,6 @@ Locator OversetCoupling::locator() const {
   };
 }
 
-
 void make_overset_solvers(const config::CaseConfig& c, const std::vector<grid::Block>& blocks,
                           const flow::FlowParams& p, OversetCoupling& ov, Solvers& solvers) {
   const char* names[6] = {"imin", "imax", "jmin", "jmax", "kmin", "kmax"};
@@ -150,7 +162,8 @@ void make_overset_solvers(const config::CaseConfig& c, const std::vector<grid::B
     const auto& bs = c.grid->blocks[b].boundaries;
     const config::BoundaryConfig* faces[6] = {&bs.imin, &bs.imax, &bs.jmin, &bs.jmax, &bs.kmin, &bs.kmax};
     std::array<flow::FaceBc, 6> fbc;
-    for (int f = 0; f < 6; ++f) fbc[f] = face_bc(*faces[f], fmt::format("grid.blocks[{}].boundaries.{}", b, names[f]));
+    for (int f = 0; f < 6; ++f)
+      fbc[f] = face_bc(*faces[f], fmt::format("grid.blocks[{}].boundaries.{}", b, names[f]));
     flow::Coupling coupling;
     coupling.fringe = [o = &ov, b](flow::BlockSolver& self) { o->fill(b, self); };
     solvers.push_back(std::make_unique<flow::BlockSolver>(blocks[b], fbc, p, coupling));
@@ -171,7 +184,8 @@ flow::IterationStats step_blocks(Solvers& solvers, double dt, double t, int max_
       converged = converged && solvers[b]->converged(st);
       for (int v = 0; v < 4; ++v) all.residual[v] = std::max(all.residual[v], st.residual[v]);
       all.relative_residual = std::max(all.relative_residual, st.relative_residual);
-      if (b == 0 || st.max_divergence > all.max_divergence) all.max_divergence = st.max_divergence, all.worst = st.worst;
+      if (b == 0 || st.max_divergence > all.max_divergence)
+        all.max_divergence = st.max_divergence, all.worst = st.worst;
     }
     all.iterations = it;
     all.converged = converged;
@@ -203,28 +217,39 @@ std::vector<io::XdmfBlock> write_blocks(io::SnapshotWriter& w, const Solvers& so
         for (int i = 0; i < b.dims().ni; ++i) ib.push_back(s.iblank()[b.index(i, j, k)]);
     w.field(g, "iblank", part, ib, "1 field point, 0 hole, -1 fringe receiver");
     const auto vort = s.vorticity();
-    for (int c = 0; c < 3; ++c) w.field(g, fmt::format("vorticity_{}", "xyz"[c]), part, vort[c], "u_ref / L_ref");
+    for (int c = 0; c < 3; ++c)
+      w.field(g, fmt::format("vorticity_{}", "xyz"[c]), part, vort[c], "u_ref / L_ref");
     io::XdmfBlock xb;
     xb.name = b.name();
     xb.dims = part.global;
     xb.scalars = {"p", "iblank"};
-    xb.vectors = {{"velocity", {"u", "v", "w"}}, {"vorticity", {"vorticity_x", "vorticity_y", "vorticity_z"}}};
+    xb.vectors = {{"velocity", {"u", "v", "w"}},
+                  {"vorticity", {"vorticity_x", "vorticity_y", "vorticity_z"}}};
     xdmf.push_back(xb);
   }
   return xdmf;
 }
 
-void read_blocks(const io::SnapshotReader& r, Solvers& solvers, const std::vector<io::Hyperslab>& parts, bool overset) {
-  for (int pass = 0; pass < (overset ? 2 : 1); ++pass)
-    for (std::size_t b = 0; b < solvers.size(); ++b) {
-      const std::string g = "blocks/" + solvers[b]->block().name();
-      std::array<std::vector<double>, 4> current, previous;
-      for (int v = 0; v < 4; ++v) {
-        current[v] = r.field(g, kVar[v], parts[b]);
-        previous[v] = r.field(g, std::string(kVar[v]) + "_previous", parts[b]);
-      }
-      solvers[b]->restore(current, previous, r.info().time_levels, r.info().time);
+void read_blocks(const io::SnapshotReader& r, Solvers& solvers, const std::vector<io::Hyperslab>& parts) {
+  for (std::size_t b = 0; b < solvers.size(); ++b) {
+    const std::string g = "blocks/" + solvers[b]->block().name();
+    std::array<std::vector<double>, 4> current, previous;
+    for (int v = 0; v < 4; ++v) {
+      current[v] = r.field(g, kVar[v], parts[b]);
+      previous[v] = r.field(g, std::string(kVar[v]) + "_previous", parts[b]);
     }
+    solvers[b]->restore(current, previous, r.info().time_levels, r.info().time);
+  }
+}
+
+std::unique_ptr<io::CsvWriter> open_series(const std::string& out_dir, const std::string& name,
+                                           const std::vector<std::string>& columns, const std::string& units,
+                                           std::int64_t resume_after, const std::string& earlier_dir) {
+  const std::string path = (std::filesystem::path(out_dir) / name).string();
+  if (resume_after < 0) return std::make_unique<io::CsvWriter>(path, columns, units);
+  const std::string earlier =
+      earlier_dir.empty() ? std::string() : (std::filesystem::path(earlier_dir) / name).string();
+  return std::make_unique<io::CsvWriter>(path, columns, units, resume_after, earlier);
 }
 
 std::vector<std::size_t> solid_blocks(const config::CaseConfig& c, const std::vector<grid::Block>& blocks) {

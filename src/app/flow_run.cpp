@@ -320,7 +320,7 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
     const io::SnapshotReader r(restart);
     check_restart(r, c, d, blocks_text);
     place(r.info().time, "at the snapshot's time");
-    read_blocks(r, solvers, parts, ov != nullptr);
+    read_blocks(r, solvers, parts);
     first_step = steady ? 0 : r.info().step;
     earlier_dir = std::filesystem::path(restart).parent_path().parent_path().string();
     log.info("restart from {}: step {}, t = {:.6g}, written by {} on {} rank{}", restart, r.info().step, r.info().time,
@@ -348,7 +348,6 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
   // The run's history, one row per step (or per 100 pseudo-time iterations in steady mode).
   std::unique_ptr<io::CsvWriter> history;
   if (parallel::world_rank() == 0) {
-    const std::string path = (std::filesystem::path(out_dir) / "flow_history.csv").string();
     const std::vector<std::string> columns{"step", "t", "kinetic_energy", "subiterations", "relative_residual",
                                            "res_p", "res_u", "res_v", "res_w", "max_div"};
     const std::string units =
@@ -357,26 +356,19 @@ int run_flow(const config::CaseConfig& c, const config::Derived& d, const std::v
         "(steady: iterations); relative_residual = L2 of the residual over its largest value in the step (overset: the "
         "largest over the blocks); res_* RMS of R/V per equation and max_div = max |div u| [u_ref/L_ref] (overset: the "
         "largest over the blocks)";
-    history = restart.empty() ? std::make_unique<io::CsvWriter>(path, columns, units)
-                              : std::make_unique<io::CsvWriter>(
-                                    path, columns, units, first_step,
-                                    (std::filesystem::path(earlier_dir) / "flow_history.csv").string());
+    history = open_series(out_dir, "flow_history.csv", columns, units, restart.empty() ? -1 : first_step, earlier_dir);
   }
   // Forces on the walls of the blocks that enclose a solid (an O-grid's kmin wall), about the origin.
   const std::vector<std::size_t> solids = solid_blocks(c, blocks);
   std::unique_ptr<io::CsvWriter> force_csv;
   if (parallel::world_rank() == 0 && !solids.empty()) {
-    const std::string path = (std::filesystem::path(out_dir) / "forces.csv").string();
     const std::vector<std::string> columns{"step", "t", "block", "Fx", "Fy", "Fz", "Fpx", "Fpy", "Fpz",
                                            "Mx", "My", "Mz", "area"};
     const std::string units =
         "freeflight surface forces on each solid's wall (block = index in grid.blocks), non-dimensional, global axes: "
         "t [t_ref]; F = pressure + viscous force of the fluid on the wall [rho u_ref^2 L_ref^2]; Fp its pressure part; "
         "M torque about the origin [rho u_ref^2 L_ref^3]; area [L_ref^2]; steady runs: step = iteration";
-    force_csv = restart.empty() ? std::make_unique<io::CsvWriter>(path, columns, units)
-                                : std::make_unique<io::CsvWriter>(
-                                      path, columns, units, first_step,
-                                      (std::filesystem::path(earlier_dir) / "forces.csv").string());
+    force_csv = open_series(out_dir, "forces.csv", columns, units, restart.empty() ? -1 : first_step, earlier_dir);
   }
   auto force_rows = [&](std::int64_t step, double t, bool to_csv, bool log_them) {
     for (std::size_t b : solids) {

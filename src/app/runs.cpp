@@ -23,7 +23,12 @@ namespace {
 constexpr double kRad2Deg = 180.0 / std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// Index of the phase a step starting at time t belongs to (flier cases), or -1 past the last one.
+std::string path_in(const std::string& dir, const char* name) {
+  return (std::filesystem::path(dir) / name).string();
+}
+
+}  // namespace
+
 int phase_at(const config::CaseConfig& c, double t, double period) {
   const double cycles = t / period;
   for (std::size_t i = 0; i < c.phases.size(); ++i) {
@@ -31,12 +36,6 @@ int phase_at(const config::CaseConfig& c, double t, double period) {
   }
   return static_cast<int>(c.phases.size()) - 1;
 }
-
-std::string path_in(const std::string& dir, const char* name) {
-  return (std::filesystem::path(dir) / name).string();
-}
-
-}  // namespace
 
 const std::vector<std::string>& timeseries_columns() {
   static const std::vector<std::string> columns{
@@ -49,6 +48,19 @@ namespace {
 
 std::vector<double> values(const core::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
+}  // namespace
+
+void write_rigid_body(io::SnapshotWriter& out, const dynamics::RigidState& s, const dynamics::Wrench& w) {
+  out.vector("rigid_body", "x_G", values(s.x_G), "m (CM position, global axes)");
+  out.vector("rigid_body", "v_G", values(s.v_G), "m/s (CM velocity, global axes)");
+  out.vector("rigid_body", "e", {s.e[0], s.e[1], s.e[2], s.e[3]}, "1 (unit quaternion body -> global, e0 scalar)");
+  out.vector("rigid_body", "w_B", values(s.w_B), "rad/s (angular velocity, body axes)");
+  out.vector("rigid_body", "F_G", values(w.F_G), "N (aerodynamic force of the last step, global axes)");
+  out.vector("rigid_body", "N_B", values(w.N_B), "N m (aerodynamic torque about the CM of the last step, body axes)");
+}
+
+namespace {
+
 /// One snapshot of a run without a fluid: the header and the rigid-body state (and the wrench).
 void write_rigid_snapshot(SnapshotSeries& series, const io::SnapshotInfo& info, const std::string& blocks,
                           const dynamics::RigidState& s, const dynamics::Wrench& w) {
@@ -57,12 +69,7 @@ void write_rigid_snapshot(SnapshotSeries& series, const io::SnapshotInfo& info, 
     io::SnapshotWriter out(path);
     out.info(info);
     out.attribute("/", "blocks", blocks);
-    out.vector("rigid_body", "x_G", values(s.x_G), "m (CM position, global axes)");
-    out.vector("rigid_body", "v_G", values(s.v_G), "m/s (CM velocity, global axes)");
-    out.vector("rigid_body", "e", {s.e[0], s.e[1], s.e[2], s.e[3]}, "1 (unit quaternion body -> global, e0 scalar)");
-    out.vector("rigid_body", "w_B", values(s.w_B), "rad/s (angular velocity, body axes)");
-    out.vector("rigid_body", "F_G", values(w.F_G), "N (aerodynamic force of the last step, global axes)");
-    out.vector("rigid_body", "N_B", values(w.N_B), "N m (aerodynamic torque about the CM of the last step, body axes)");
+    write_rigid_body(out, s, w);
     out.commit();
   }
   series.add(info.step, info.time, {});
@@ -76,6 +83,35 @@ core::Vec3 vec3(const std::vector<double>& v, const std::string& what) {
 }
 
 }  // namespace
+
+void read_rigid_body(const io::SnapshotReader& r, dynamics::RigidState& state, dynamics::Wrench& w) {
+  state.x_G = vec3(r.vector("rigid_body", "x_G"), "x_G");
+  state.v_G = vec3(r.vector("rigid_body", "v_G"), "v_G");
+  state.w_B = vec3(r.vector("rigid_body", "w_B"), "w_B");
+  const auto e = r.vector("rigid_body", "e");
+  if (e.size() != 4) throw core::IoError(fmt::format("snapshot: the quaternion has {} values, not 4", e.size()));
+  state.e = dynamics::Quat(e[0], e[1], e[2], e[3]);
+  w.F_G = vec3(r.vector("rigid_body", "F_G"), "F_G");
+  w.N_B = vec3(r.vector("rigid_body", "N_B"), "N_B");
+}
+
+const std::string& timeseries_units() {
+  static const std::string u =
+      "freeflight timeseries, SI units: t [s]; X,Y,Z [m] and Vx,Vy,Vz [m/s] of the flier CM, global axes; "
+      "e0..e3 unit quaternion body->global; Wx,Wy,Wz [rad/s] body axes; pitch/roll/yaw [deg]; Fx,Fy,Fz [N] "
+      "aerodynamic force, global axes; Nx,Ny,Nz [N m] aerodynamic torque about the CM, body axes";
+  return u;
+}
+
+std::vector<double> timeseries_values(std::int64_t step, double t, double period, const dynamics::RigidState& state,
+                                      const dynamics::Wrench& wrench) {
+  const core::Attitude att = core::attitude_from_matrix(core::rotation_matrix(state.e));
+  return {static_cast<double>(step), t, period > 0 ? t / period : kNaN, state.x_G.x(), state.x_G.y(), state.x_G.z(),
+          state.v_G.x(), state.v_G.y(), state.v_G.z(), state.e[0], state.e[1], state.e[2], state.e[3],
+          state.w_B.x(), state.w_B.y(), state.w_B.z(), att.pitch * kRad2Deg, att.roll * kRad2Deg,
+          att.yaw * kRad2Deg, wrench.F_G.x(), wrench.F_G.y(), wrench.F_G.z(), wrench.N_B.x(), wrench.N_B.y(),
+          wrench.N_B.z()};
+}
 
 int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, const std::string& out_dir,
                       const std::vector<grid::Block>& blocks, const std::string& restart) {
@@ -102,12 +138,8 @@ int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, con
   if (!restart.empty()) {
     const io::SnapshotReader r(restart);
     check_restart(r, c, d, blocks_text);
-    state.x_G = vec3(r.vector("rigid_body", "x_G"), "x_G");
-    state.v_G = vec3(r.vector("rigid_body", "v_G"), "v_G");
-    state.w_B = vec3(r.vector("rigid_body", "w_B"), "w_B");
-    const auto e = r.vector("rigid_body", "e");
-    if (e.size() != 4) throw core::IoError(fmt::format("--restart {}: the quaternion has {} values", restart, e.size()));
-    state.e = dynamics::Quat(e[0], e[1], e[2], e[3]);
+    dynamics::Wrench stored;
+    read_rigid_body(r, state, stored);
     first_step = r.info().step;
     earlier = (std::filesystem::path(restart).parent_path().parent_path() / "timeseries.csv").string();
     log.info("restart from {}: step {}, t = {:.9g} s{}", restart, first_step, r.info().time,
@@ -116,10 +148,7 @@ int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, con
 
   std::unique_ptr<io::CsvWriter> csv;
   if (root) {
-    const std::string units =
-        "freeflight timeseries, SI units: t [s]; X,Y,Z [m] and Vx,Vy,Vz [m/s] of the flier CM, global axes; "
-        "e0..e3 unit quaternion body->global; Wx,Wy,Wz [rad/s] body axes; pitch/roll/yaw [deg]; Fx,Fy,Fz [N] "
-        "aerodynamic force, global axes; Nx,Ny,Nz [N m] aerodynamic torque about the CM, body axes";
+    const std::string& units = timeseries_units();
     if (restart.empty()) {
       csv = std::make_unique<io::CsvWriter>(path_in(out_dir, "timeseries.csv"), timeseries_columns(), units);
     } else {
@@ -131,13 +160,7 @@ int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, con
   const std::int64_t snap_steps = c.output.snapshots.every_steps, snap_cycles = c.output.snapshots.every_cycles;
   const std::int64_t per_cycle = flier ? std::llround(d.period / dt) : 0;
   auto write_row = [&](std::int64_t step, double t) {
-    if (!csv) return;
-    const core::Attitude att = core::attitude_from_matrix(core::rotation_matrix(state.e));
-    csv->row({static_cast<double>(step), t, flier ? t / d.period : kNaN, state.x_G.x(), state.x_G.y(), state.x_G.z(),
-              state.v_G.x(), state.v_G.y(), state.v_G.z(), state.e[0], state.e[1], state.e[2], state.e[3],
-              state.w_B.x(), state.w_B.y(), state.w_B.z(), att.pitch * kRad2Deg, att.roll * kRad2Deg,
-              att.yaw * kRad2Deg, wrench.F_G.x(), wrench.F_G.y(), wrench.F_G.z(), wrench.N_B.x(), wrench.N_B.y(),
-              wrench.N_B.z()});
+    if (csv) csv->row(timeseries_values(step, t, flier ? d.period : 0.0, state, wrench));
   };
 
   log.info("run: rigid body without a fluid (aerodynamics: {}), {} steps of dt = {:.6g} s, {} RK4 sub-steps",

@@ -572,7 +572,7 @@ void BlockSolver::lusgs() {
         for (int d = 0; d < 3; ++d) {
           const int* s = kStep[d];
           const std::size_t nb = m_block.index(i - s[0], j - s[1], k - s[2]);
-          if (!m_active[nb]) continue;
+          if (!m_active[nb] || m_iblank[nb] != kField) continue;  // only solved points have an update
           rhs += neighbour_term(d, nb, +1.0, dq_at(nb));
         }
         for (int c = 0; c < 4; ++c) m_dq[c][p] = rhs[c] * inv_diag(p, c);
@@ -587,7 +587,7 @@ void BlockSolver::lusgs() {
         for (int d = 0; d < 3; ++d) {
           const int* s = kStep[d];
           const std::size_t nb = m_block.index(i + s[0], j + s[1], k + s[2]);
-          if (!m_active[nb]) continue;
+          if (!m_active[nb] || m_iblank[nb] != kField) continue;  // only solved points have an update
           corr += neighbour_term(d, nb, -1.0, dq_at(nb));
         }
         for (int c = 0; c < 4; ++c) m_dq[c][p] -= corr[c] * inv_diag(p, c);
@@ -720,7 +720,9 @@ void BlockSolver::restore(const std::array<std::vector<double>, 4>& current,
   }
   m_t = t;
   m_levels = std::clamp(levels, 1, 2);
-  exchange_q_and_fringes();
+  // The receivers keep their stored values (the donors' values when they were set, as an uninterrupted
+  // run holds them): re-interpolating them here would make a restart differ from a straight run.
+  exchange_q();
   apply_bcs(t);
   m_qn = m_q;
 }

@@ -32,6 +32,15 @@ bool wrap(const BlockView& v, std::array<int, 3>& p) {
   return p[1] >= 0 && p[1] < n[1];
 }
 
+/// Calls f(i, j, k, p) for every real point of B (i fastest), p its linear index.
+template <class F>
+void for_each_point(const grid::Block& B, F&& f) {
+  const grid::Dims n = B.dims();
+  for (int k = 0; k < n.nk; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) f(i, j, k, B.index(i, j, k));
+}
+
 double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
   // Van Oosterom & Strackee (1983): tan(Omega/2) = a.(b x c) / (|a||b||c| + (a.b)|c| + (a.c)|b| + (b.c)|a|).
   const double la = a.norm(), lb = b.norm(), lc = c.norm();
@@ -63,6 +72,21 @@ const std::vector<std::array<int, 3>>& stencil() {
   }();
   return s;
 }
+
+namespace {
+
+/// The first point of the stencil round (i, j, k) (wrapped across seams and axes) whose linear index
+/// satisfies `pred`, if any.
+template <class P>
+std::optional<std::array<int, 3>> neighbour(const BlockView& v, int i, int j, int k, P&& pred) {
+  for (const auto& s : stencil()) {
+    std::array<int, 3> q{i + s[0], j + s[1], k + s[2]};
+    if (wrap(v, q) && pred(v.block->index(q[0], q[1], q[2]))) return q;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 bool encloses_solid(const BlockView& v) {
   return v.faces[4] == Face::kWall && v.block->periodic()[0] && v.faces[2] == Face::kAxis &&
@@ -260,7 +284,8 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
           }
           const Vec3 x = B.point(i, j, k);
           for (int D = 0; D < nb; ++D)
-            if (D != b && solids[D] && solids[D]->inside(x)) solid[b][p] = 1, owner[b][p] = static_cast<short>(D);
+            if (D != b && solids[D] && solids[D]->inside(x))
+              solid[b][p] = 1, owner[b][p] = static_cast<short>(D);
         }
   }
   // Candidate donors of every point (rule 3's cells and rule 5's choice).
@@ -301,51 +326,30 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
   // Rule 4.
   for (int b = 0; b < nb; ++b) {
     const grid::Block& B = *blocks[b].block;
-    const grid::Dims n = B.dims();
     auto& ib = out.iblank[b];
-    for (int k = 0; k < n.nk; ++k)
-      for (int j = 0; j < n.nj; ++j)
-        for (int i = 0; i < n.ni; ++i) {
-          const std::size_t p = B.index(i, j, k);
-          if (solid[b][p]) {
-            ib[p] = kHole;
-          } else if (forced[b][p]) {
-            ib[p] = kFringe;
-          } else if (covered[b][p]) {
-            bool reached = false;
-            for (const auto& s : stencil()) {
-              std::array<int, 3> q{i + s[0], j + s[1], k + s[2]};
-              if (!wrap(blocks[b], q)) continue;
-              const std::size_t pq = B.index(q[0], q[1], q[2]);
-              if (!solid[b][pq] && !forced[b][pq] && !covered[b][pq]) {
-                reached = true;
-                break;
-              }
-            }
-            ib[p] = reached ? kFringe : kHole;
-          }
-        }
+    for_each_point(B, [&](int i, int j, int k, std::size_t p) {
+      if (solid[b][p]) {
+        ib[p] = kHole;
+      } else if (forced[b][p]) {
+        ib[p] = kFringe;
+      } else if (covered[b][p]) {
+        const bool reached = neighbour(blocks[b], i, j, k, [&](std::size_t q) {
+                               return !solid[b][q] && !forced[b][q] && !covered[b][q];
+                             }).has_value();
+        ib[p] = reached ? kFringe : kHole;
+      }
+    });
   }
   // Rule 6: a solid point a solved stencil reaches (where a component's solid cuts another component
   // grid's solved region, e.g. a wing root in the body) takes the state of the nearest wall node of the
   // solid: the no-slip velocity and the wall pressure.
   for (int b = 0; b < nb; ++b) {
     const grid::Block& B = *blocks[b].block;
-    const grid::Dims n = B.dims();
     auto& ib = out.iblank[b];
-    for (int k = 0; k < n.nk; ++k)
-      for (int j = 0; j < n.nj; ++j)
-        for (int i = 0; i < n.ni; ++i) {
-          const std::size_t p = B.index(i, j, k);
-          if (!solid[b][p]) continue;
-          for (const auto& s : stencil()) {
-            std::array<int, 3> q{i + s[0], j + s[1], k + s[2]};
-            if (wrap(blocks[b], q) && ib[B.index(q[0], q[1], q[2])] == kField) {
-              at_wall[b][p] = 1;
-              break;
-            }
-          }
-        }
+    for_each_point(B, [&](int i, int j, int k, std::size_t p) {
+      if (solid[b][p] && neighbour(blocks[b], i, j, k, [&](std::size_t q) { return ib[q] == kField; }))
+        at_wall[b][p] = 1;
+    });
     for (std::size_t p = 0; p < B.size(); ++p)
       if (at_wall[b][p]) ib[p] = kFringe;
   }
@@ -402,15 +406,12 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
           }
           if (ib[p] == kField) {
             ++out.counts[b].field;
-            for (const auto& s : stencil()) {
-              std::array<int, 3> q{i + s[0], j + s[1], k + s[2]};
-              if (!wrap(blocks[b], q) || ib[B.index(q[0], q[1], q[2])] != kHole) continue;
+            if (const auto q = neighbour(blocks[b], i, j, k, [&](std::size_t r) { return ib[r] == kHole; })) {
               out.problems.push_back(
                   {b,
                    {i, j, k},
                    fmt::format("the stencil of this solved point reaches the hole point ({}, {}, {})",
-                               q[0] + 1, q[1] + 1, q[2] + 1)});
-              break;
+                               (*q)[0] + 1, (*q)[1] + 1, (*q)[2] + 1)});
             }
             continue;
           }
@@ -444,9 +445,9 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
 std::vector<std::string> summary(const std::vector<BlockView>& blocks, const Connectivity& c) {
   std::vector<std::string> out;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    out.push_back(fmt::format("{}: {} field, {} fringe ({} of them inside a solid, from its wall), {} hole points",
-                              blocks[b].block->name(), c.counts[b].field, c.counts[b].fringe, c.counts[b].wall,
-                              c.counts[b].hole));
+    out.push_back(fmt::format(
+        "{}: {} field, {} fringe ({} of them inside a solid, from its wall), {} hole points",
+        blocks[b].block->name(), c.counts[b].field, c.counts[b].fringe, c.counts[b].wall, c.counts[b].hole));
   }
   return out;
 }

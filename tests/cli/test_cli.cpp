@@ -360,10 +360,3 @@ TEST(Cli, FlowRunWritesLinesAndProbesAndRefusesOutsidePoints) {
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_TRUE(contains(bad, "output.probes: point (3, 0.5, 0) lies outside the grid")) << bad.output;
 }
-
-TEST(Cli, WhatThisVersionCannotRunIsSaidPlainly) {
-  const fs::path out = scratch("not_yet");
-  const Result r = run(kTethered + " --output " + out.string());
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r, "not implemented yet")) << r.output;
-}

@@ -297,3 +297,62 @@ TEST(Snapshots, ARestartOfAMovingBlockIsBitwiseIdentical) {
   EXPECT_EQ(h5diff(snap(a, 20), snap(b, 20), "/blocks"), 0);
   EXPECT_EQ(slurp(a / "probes.csv"), slurp(b / "probes.csv"));
 }
+
+TEST(Snapshots, OversetBlocksInMotionRestartBitwise) {
+  // Taylor-Green on the box with the turning patch: the connectivity is rebuilt every step, receivers
+  // change; 20 steps against 10 + restart + 10.
+  const fs::path a = tmp("tgo_full"), b = tmp("tgo_split");
+  const std::string c = case_file("validation/taylor_green_overset.yaml") +
+                        " -q --set output.snapshots.every_steps=10 --set flow.max_subiterations=5"
+                        " --set 'grid.blocks[1].motion.angular_velocity=[0,0,0.5]'";
+  run_straight_and_split(bin(), c, a, b);
+  EXPECT_EQ(h5diff(snap(a, 20), snap(b, 20), "/blocks"), 0);
+  EXPECT_EQ(slurp(a / "flow_history.csv"), slurp(b / "flow_history.csv"));
+}
+
+TEST(Snapshots, TetheredFlierInTheFluidRestartsIntoFreeFlightWithItsFlow) {
+  // The paper's workflow with the fluid, on a coarse grid and 8 steps per cycle (a software test, not
+  // a physical one): tethered for one cycle with a snapshot at t/T = 1, then a free-flight case
+  // restarted from it, against one run through both phases. The restart switches the phase, keeps the
+  // flow (every block's p, u, v, w at both time levels, iblank) and continues bit for bit: flow,
+  // rigid body, time series and forces.
+  const std::string grid =
+      " -q --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,29,21]'"
+      " --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]'"
+      " --set output.snapshots.every_steps=8";
+  const std::string both = " --set 'phases=[{name: tethered, mode: tethered, until_cycle: 1}, {name: free, mode: free, "
+                           "until_cycle: 2}]' --set time.steps=11";
+  const fs::path full = tmp("flier_full"), teth = tmp("flier_tethered"), free = tmp("flier_free");
+  std::string log;
+  const std::string c = bin() + " " + case_file("drosophila/tethered.yaml") + grid;
+  ASSERT_EQ(run(c + both + " --output " + full.string(), log), 0) << log;
+  ASSERT_EQ(run(c + " --set 'phases=[{name: tethered, mode: tethered, until_cycle: 1}]' --output " + teth.string(), log), 0)
+      << log;
+  const std::string s8 = snap(teth, 8);
+  ASSERT_TRUE(fs::exists(s8)) << log;
+  // The tethered snapshot holds the flow of every block.
+  for (const char* b : {"background", "body", "right_wing", "left_wing"}) {
+    std::string out;
+    EXPECT_EQ(run("h5ls " + s8 + "/blocks/" + b, out), 0) << out;
+    EXPECT_NE(out.find("u_previous"), std::string::npos) << out;
+    EXPECT_NE(out.find("iblank"), std::string::npos) << out;
+  }
+  log.clear();
+  ASSERT_EQ(run(bin() + " " + case_file("drosophila/tethered.yaml") + grid.substr(3) + both + " --output " +
+                    free.string() + " --restart " + s8,
+                log),
+            0)
+      << log;
+  EXPECT_NE(log.find("phase tethered"), std::string::npos) << log;
+  EXPECT_NE(log.find("phase=free mode=free from t/T=1"), std::string::npos) << log;
+  EXPECT_EQ(h5diff(snap(full, 11), snap(free, 11), "/blocks"), 0);
+  EXPECT_EQ(h5diff(snap(full, 11), snap(free, 11), "/rigid_body"), 0);
+  EXPECT_EQ(slurp(full / "timeseries.csv"), slurp(free / "timeseries.csv"));
+  EXPECT_EQ(slurp(full / "forces.csv"), slurp(free / "forces.csv"));
+  EXPECT_EQ(slurp(full / "flow_history.csv"), slurp(free / "flow_history.csv"));
+  // Free flight moved the body: the CM left the origin once released (tethered rows stay at 0).
+  const auto rows = freeflight::test::read_csv_rows(free / "timeseries.csv");
+  ASSERT_EQ(rows.size(), 12u);
+  EXPECT_EQ(rows[8][5], 0.0);
+  EXPECT_NE(rows[11][5], 0.0);
+}

@@ -14,6 +14,7 @@
 #include "freeflight/flow/solver.hpp"
 #include "freeflight/forces/surface.hpp"
 #include "freeflight/io/snapshot.hpp"
+#include "freeflight/io/timeseries.hpp"
 #include "freeflight/overset/connectivity.hpp"
 
 namespace freeflight::app {
@@ -38,7 +39,8 @@ using Locator = std::function<std::optional<std::pair<int, overset::Donor>>(cons
 
 /// Names and units of the solution datasets (p, u, v, w).
 inline constexpr const char* kVar[4] = {"p", "u", "v", "w"};
-inline constexpr const char* kVarUnits[4] = {"rho u_ref^2 (non-dimensional pressure)", "u_ref", "u_ref", "u_ref"};
+inline constexpr const char* kVarUnits[4] = {"rho u_ref^2 (non-dimensional pressure)", "u_ref", "u_ref",
+                                             "u_ref"};
 
 /// The overset coupling of several blocks on one rank: the connectivity of the blocks as they are
 /// now, and the fringe values it interpolates into each block's receivers.
@@ -73,11 +75,18 @@ flow::IterationStats step_blocks(Solvers& s, double dt, double t, int max_subite
 
 /// Writes every block's coordinates, solution at both time levels, iblank and vorticity into `w`
 /// (`parts[b]`: this rank's hyperslab of block b); returns the XDMF description.
-std::vector<io::XdmfBlock> write_blocks(io::SnapshotWriter& w, const Solvers& s, const std::vector<io::Hyperslab>& parts);
+std::vector<io::XdmfBlock> write_blocks(io::SnapshotWriter& w, const Solvers& s,
+                                        const std::vector<io::Hyperslab>& parts);
 
-/// Restores every block from a snapshot (twice with `overset`: the receivers then interpolate from
-/// restored donors).
-void read_blocks(const io::SnapshotReader& r, Solvers& s, const std::vector<io::Hyperslab>& parts, bool overset);
+/// Restores every block from a snapshot, receivers included as they were stored (so that a restart
+/// continues bit for bit).
+void read_blocks(const io::SnapshotReader& r, Solvers& s, const std::vector<io::Hyperslab>& parts);
+
+/// A time-series CSV of the run: new (resume_after < 0) or continued after a restart, keeping the rows
+/// up to that step from this folder's file or else from `earlier_dir`'s (the run that wrote the snapshot).
+std::unique_ptr<io::CsvWriter> open_series(const std::string& out_dir, const std::string& name,
+                                           const std::vector<std::string>& columns, const std::string& units,
+                                           std::int64_t resume_after, const std::string& earlier_dir);
 
 /// The blocks that enclose a solid (an O-grid's kmin wall): the walls whose forces are integrated.
 std::vector<std::size_t> solid_blocks(const config::CaseConfig& c, const std::vector<grid::Block>& blocks);

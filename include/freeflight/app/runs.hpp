@@ -1,11 +1,13 @@
-// The runs this version can do: the rigid body without a fluid, and the kinematics export.
+// The runs of rigid bodies and fliers: without a fluid, in the fluid, and the kinematics export.
 #pragma once
 
 #include <string>
 
 #include "freeflight/config/case_config.hpp"
 #include "freeflight/config/derived.hpp"
+#include "freeflight/dynamics/rigid_body.hpp"
 #include "freeflight/grid/block.hpp"
+#include "freeflight/io/snapshot.hpp"
 
 namespace freeflight::app {
 
@@ -19,7 +21,25 @@ int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, con
 /// Writes the scheduled wing kinematics of a flier case to OUTPUT/kinematics.csv. Returns 0.
 int export_kinematics(const config::CaseConfig& c, const config::Derived& d, const std::string& out_dir);
 
-/// Column names of timeseries.csv, in order.
+/// Column names of timeseries.csv, in order, its units line, and one row (period 0: not a flier).
 const std::vector<std::string>& timeseries_columns();
+const std::string& timeseries_units();
+std::vector<double> timeseries_values(std::int64_t step, double t, double period, const dynamics::RigidState& state,
+                                      const dynamics::Wrench& wrench);
+
+/// Index of the phase a step starting at time t (s) belongs to (flier cases): the last one past its end.
+int phase_at(const config::CaseConfig& c, double t, double period);
+
+/// The rigid-body group of a snapshot: the state and the last step's aerodynamic wrench (SI).
+void write_rigid_body(io::SnapshotWriter& out, const dynamics::RigidState& s, const dynamics::Wrench& w);
+/// Reads it back; throws core::IoError for a group of the wrong shape.
+void read_rigid_body(const io::SnapshotReader& r, dynamics::RigidState& state, dynamics::Wrench& w);
+
+/// Runs a flier in the fluid (dynamics.aerodynamics cfd): the background, body and wing blocks overset,
+/// the body and wing blocks moved by the kinematics and, in free phases, by the rigid body driven by the
+/// surface forces. One rank so far. Writes timeseries.csv, flow_history.csv, forces.csv and snapshots
+/// (flow and rigid body); `restart` continues from a snapshot (a tethered one into a free case too).
+int run_flier_in_fluid(const config::CaseConfig& c, const config::Derived& d, const std::string& out_dir,
+                       const std::vector<grid::Block>& blocks, const std::string& restart = "");
 
 }  // namespace freeflight::app

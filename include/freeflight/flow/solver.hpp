@@ -171,6 +171,7 @@ class BlockSolver {
   double time() const { return m_t; }
   /// Restores a stored state: `current` and `previous` as real_values() gives them (p, u, v, w), the
   /// time levels and the time; then fills the ghosts (exchange, boundary conditions) as a step does.
+  /// Fringe receivers keep their stored values (Coupling::fringe is not called).
   void restore(const std::array<std::vector<double>, 4>& current, const std::array<std::vector<double>, 4>& previous,
                int levels, double t);
   /// Vorticity (x, y, z) at the real points, i fastest: central differences through the metrics
