@@ -84,7 +84,7 @@ void OversetCoupling::rebuild(const std::string& when) {
   const bool first = m_conn.iblank.empty();
   for (std::size_t n = 0; n < m_views.size(); ++n) m_views[n].block = &(*m_solvers)[n]->block();
   overset::Options o;
-  if (!first) o.previous = &m_conn.iblank;
+  if (!first) o.previous = &m_conn;
   m_conn = overset::connect(m_views, o);
   ++m_generation;
   if (!m_conn.problems.empty()) {
@@ -110,6 +110,10 @@ void OversetCoupling::rebuild(const std::string& when) {
   }
   if (first) {
     for (const auto& line : overset::summary(m_views, m_conn)) core::logger().info("overset: {}", line);
+  }
+  if (m_conn.stale > 0) {
+    core::logger().warn("overset {}: {} points came out of holes with no donor and keep their old values", when,
+                        m_conn.stale);
   }
 }
 

@@ -400,9 +400,17 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
       for (int j = 0; j < n.nj; ++j)
         for (int i = 0; i < n.ni; ++i) {
           const std::size_t p = B.index(i, j, k);
-          const bool revived = o.previous && (*o.previous)[b][p] == kHole && ib[p] != kHole;
+          const bool revived = o.previous && o.previous->iblank[b][p] == kHole && ib[p] != kHole;
           if (revived) {
-            if (const Candidate* c = choose(b, p)) out.revived.push_back({b, {i, j, k}, c->donor});
+            // From the finest cell without a hole corner; a point that left a solid without one, from
+            // the solid's nearest wall node.
+            if (const Candidate* c = choose(b, p)) {
+              out.revived.push_back({b, {i, j, k}, c->donor});
+            } else if (const int D = o.previous->solid_owner[b][p]; D >= 0) {
+              out.revived.push_back({b, {i, j, k}, nearest_wall_node(D, B.point(i, j, k))});
+            } else {
+              ++out.stale;
+            }
           }
           if (ib[p] == kField) {
             ++out.counts[b].field;
@@ -439,6 +447,7 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
         }
     out.first[static_cast<std::size_t>(b) + 1] = out.receivers.size();
   }
+  out.solid_owner = std::move(owner);
   return out;
 }
 

@@ -85,14 +85,18 @@ struct Connectivity {
   std::vector<Problem> problems;
   std::vector<Counts> counts;
   /// With Options::previous: the points that were holes and are now solved or receivers, each with a
-  /// donor (the finest cell without a hole corner) to start from.
+  /// donor to start from (the finest cell without a hole corner; for a point that has left a solid
+  /// without one, the solid's nearest wall node), and how many had neither (they keep their values).
   std::vector<Receiver> revived;
+  long long stale = 0;
+  /// Per block and point: the block whose solid holds it, or -1.
+  std::vector<std::vector<short>> solid_owner;
 };
 
 /// Settings of connect().
 struct Options {
   int layers = 2;  ///< receiver layers at overset faces and around holes (the stencil's reach)
-  const std::vector<std::vector<std::int8_t>>* previous = nullptr;  ///< the last connectivity's iblank
+  const struct Connectivity* previous = nullptr;  ///< the last connectivity (for the revived points)
 };
 
 /// The closed wall surface of an O-grid block (kmin wall, i periodic, both j faces on the axis),
