@@ -3,6 +3,10 @@
 # t/T = 5 is the start of the free-flight runs case1.yaml and case2.yaml.
 #
 #   freeflight cases/drosophila/tethered.yaml --dry-run      # check it and print u_ref, Re, k
+#   freeflight cases/drosophila/tethered.yaml                # in the fluid, one rank, ~6 s per step
+#
+# Known problem (docs/overset.md): in the fluid this grid diverges at step 38-39, at the wing-body
+# junction; --set dynamics.aerodynamics=none runs the rigid-body workflow without the fluid.
 #
 # Values are the paper's Tables 1-3 (../shared/reference/drosophila.yaml). SI units except the grid,
 # whose lengths are in mean chords c_m. Every key is documented in docs/case-reference.md.
