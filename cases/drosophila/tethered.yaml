@@ -4,9 +4,9 @@
 #
 #   freeflight cases/drosophila/tethered.yaml --dry-run      # check it and print u_ref, Re, k
 #   freeflight cases/drosophila/tethered.yaml                # in the fluid, one rank, ~6 s per step
+#   freeflight cases/drosophila/tethered.yaml --set dynamics.aerodynamics=none   # without the fluid
 #
-# Known problem (docs/overset.md): in the fluid this grid diverges at step 38-39, at the wing-body
-# junction; --set dynamics.aerodynamics=none runs the rigid-body workflow without the fluid.
+# The wing-body junction is treated crudely (docs/overset.md); the fly's forces are not validated yet.
 #
 # Values are the paper's Tables 1-3 (../shared/reference/drosophila.yaml). SI units except the grid,
 # whose lengths are in mean chords c_m. Every key is documented in docs/case-reference.md.

@@ -111,6 +111,9 @@ void OversetCoupling::rebuild(const std::string& when) {
   if (first) {
     for (const auto& line : overset::summary(m_views, m_conn)) core::logger().info("overset: {}", line);
   }
+  long long partial = 0;
+  for (const auto& n : m_conn.counts) partial += n.partial;
+  if (partial > 0) core::logger().debug("overset {}: {} receivers from partial donors", when, partial);
   if (m_conn.stale > 0) {
     core::logger().warn("overset {}: {} points came out of holes with no donor and keep their old values", when,
                         m_conn.stale);

@@ -252,7 +252,7 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
   Connectivity out;
   out.iblank.resize(nb);
   out.counts.resize(nb);
-  std::vector<std::vector<char>> solid(nb), forced(nb), covered(nb), at_wall(nb);
+  std::vector<std::vector<char>> solid(nb), forced(nb), covered(nb), at_wall(nb), near_wall(nb);
   std::vector<std::vector<short>> owner(nb);  ///< the block whose solid holds a solid point
   std::vector<std::optional<Solid>> solids(nb);
   std::vector<CellFinder> finders;
@@ -269,6 +269,7 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
     at_wall[b].assign(B.size(), 0);
     owner[b].assign(B.size(), -1);
     forced[b].assign(B.size(), 0);
+    near_wall[b].assign(B.size(), 0);
     covered[b].assign(B.size(), 0);
     out.iblank[b].assign(B.size(), kField);
     const int ext[3] = {n.ni, n.nj, n.nk};
@@ -278,9 +279,9 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
           const std::size_t p = B.index(i, j, k);
           const int idx[3] = {i, j, k};
           for (int f = 0; f < 6; ++f) {
-            if (blocks[b].faces[f] != Face::kOverset) continue;
             const int d = f / 2, dist = f % 2 == 0 ? idx[d] : ext[d] - 1 - idx[d];
-            if (dist < o.layers) forced[b][p] = 1;
+            if (blocks[b].faces[f] == Face::kOverset && dist < o.layers) forced[b][p] = 1;
+            if (blocks[b].faces[f] == Face::kWall && dist < o.wall_layers) near_wall[b][p] = 1;
           }
           const Vec3 x = B.point(i, j, k);
           for (int D = 0; D < nb; ++D)
@@ -318,7 +319,8 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
             for (const auto& q : c.donor.nodes) vol += DB.volume(q[0], q[1], q[2]);
             c.donor.volume = vol / 8.0;
             c.interior = !corner_flags(c.donor, solid[D]) && !corner_flags(c.donor, forced[D]);
-            if (c.interior && !forced[b][p] && c.donor.volume < B.volume(i, j, k)) covered[b][p] = 1;
+            const bool finer = c.donor.volume < B.volume(i, j, k) || corner_flags(c.donor, near_wall[D]);
+            if (c.interior && finer && !forced[b][p] && !near_wall[b][p]) covered[b][p] = 1;
             cand[b][p].push_back(c);
           }
         }
@@ -369,24 +371,44 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
     return d;
   };
   // Rule 5: among the cells without a hole corner, those with only field corners, then the finest.
+  // With no such cell, the cell with the most weight on its other corners, the hole corners' weights
+  // given to those (a partial donor, lower order: counted).
+  Candidate partial;  // the last partial donor made (used at once by the caller)
   auto choose = [&](int b, std::size_t p) -> const Candidate* {
     const Candidate* best = nullptr;
     int best_rank = 3;
+    double best_share = 0.0;
     for (const auto& c : cand[b][p]) {
       const grid::Block& DB = *blocks[c.donor.block].block;
       const auto& dib = out.iblank[c.donor.block];
       bool hole = false, all_field = true;
-      for (const auto& q : c.donor.nodes) {
+      double share = 0.0;
+      for (int m = 0; m < 8; ++m) {
+        const auto& q = c.donor.nodes[m];
         const auto v = dib[DB.index(q[0], q[1], q[2])];
         hole = hole || v == kHole;
         all_field = all_field && v == kField;
+        if (v != kHole) share += c.donor.weights[m];
       }
-      if (hole) continue;
-      const int rank = all_field ? 0 : 1;
-      if (!best || rank < best_rank || (rank == best_rank && c.donor.volume < best->donor.volume)) {
+      const int rank = hole ? 2 : (all_field ? 0 : 1);
+      const bool better = rank < best_rank || (rank == best_rank && (rank == 2 ? share > best_share
+                                                                               : c.donor.volume < best->donor.volume));
+      if (rank == 2 && share < 0.25) continue;  // mostly holes: not a donor
+      if (!best || better) {
         best = &c;
         best_rank = rank;
+        best_share = share;
       }
+    }
+    if (best && best_rank == 2) {
+      Candidate c = *best;
+      const grid::Block& DB = *blocks[c.donor.block].block;
+      for (int m = 0; m < 8; ++m) {
+        const auto& q = c.donor.nodes[m];
+        c.donor.weights[m] = out.iblank[c.donor.block][DB.index(q[0], q[1], q[2])] == kHole ? 0.0 : c.donor.weights[m] / best_share;
+      }
+      partial = c;
+      return &partial;
     }
     return best;
   };
@@ -443,6 +465,7 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
                      : "every cell of another block that holds this receiver has a hole corner"});
             continue;
           }
+          if (best == &partial) ++out.counts[b].partial;
           out.receivers.push_back({b, {i, j, k}, best->donor});
         }
     out.first[static_cast<std::size_t>(b) + 1] = out.receivers.size();
@@ -455,8 +478,9 @@ std::vector<std::string> summary(const std::vector<BlockView>& blocks, const Con
   std::vector<std::string> out;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     out.push_back(fmt::format(
-        "{}: {} field, {} fringe ({} of them inside a solid, from its wall), {} hole points",
-        blocks[b].block->name(), c.counts[b].field, c.counts[b].fringe, c.counts[b].wall, c.counts[b].hole));
+        "{}: {} field, {} fringe ({} of them inside a solid, from its wall; {} from partial donors), {} hole points",
+        blocks[b].block->name(), c.counts[b].field, c.counts[b].fringe, c.counts[b].wall, c.counts[b].partial,
+        c.counts[b].hole));
   }
   return out;
 }

@@ -7,12 +7,15 @@
 //  1. Points of a block inside the closed wall surface of another block (a solid) are holes.
 //  2. The `layers` planes next to an overset face are receivers (the block's outer boundary).
 //  3. A point is covered when a cell of another block holds it, that cell is smaller than the point's
-//     own volume and none of its corners is a solid or an outer receiver of its block: the finer block
-//     takes over there.
+//     own volume or lies next to its block's wall (within Options::wall_layers), and none of its
+//     corners is a solid or an outer receiver of its block: the finer block, and near a wall the
+//     block that has the wall, takes over there. Points next to their own block's wall are never
+//     covered.
 //  4. A covered point is a receiver when a field point's stencil (+-1 and +-2 along each index
 //     direction, +-1 diagonally for the viscous cross terms) reaches it, else a hole.
 //  5. Each receiver takes the finest cell of another block without a hole corner (cells whose corners
-//     are all field points first).
+//     are all field points first); with none, the cell with the most weight on its other corners,
+//     those weights scaled to sum to one (a partial donor, counted).
 //  6. A solid point that a solved stencil reaches (a wing root inside the body, a component grid too
 //     thin for the background's spacing) is a receiver of the nearest wall node of the solid: the
 //     no-slip velocity and the wall pressure (zeroth order; the summary counts them).
@@ -74,7 +77,8 @@ struct Problem {
 /// Point counts of one block (real points, periodic seams counted twice).
 struct Counts {
   long long field = 0, fringe = 0, hole = 0;
-  long long wall = 0;  ///< of the fringe points: inside a solid, set from its nearest wall node (rule 6)
+  long long wall = 0;     ///< of the fringe points: inside a solid, set from its nearest wall node (rule 6)
+  long long partial = 0;  ///< receivers from a cell with hole corners, their weight given to the others
 };
 
 /// The result of connect().
@@ -95,7 +99,8 @@ struct Connectivity {
 
 /// Settings of connect().
 struct Options {
-  int layers = 2;  ///< receiver layers at overset faces and around holes (the stencil's reach)
+  int layers = 2;       ///< receiver layers at overset faces and around holes (the stencil's reach)
+  int wall_layers = 3;  ///< planes next to a wall face where that block has priority (rule 3)
   const struct Connectivity* previous = nullptr;  ///< the last connectivity (for the revived points)
 };
 

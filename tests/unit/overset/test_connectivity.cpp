@@ -186,3 +186,37 @@ TEST(Overset, SolidPointsASolvedStencilReachesTakeTheNearestWallNode) {
   }
   EXPECT_EQ(walls, c.counts[0].wall);
 }
+
+TEST(Overset, NextToAWallTheBlockWithTheWallTakesOver) {
+  // A fine patch (spacing 0.02) over part of a coarser sphere grid's wall region: without the wall
+  // rule the patch, being finer, would cover the sphere's near-wall points and read the wall through
+  // rule 6. The first three planes off the sphere's wall stay the sphere's, and patch points in cells
+  // touching them become receivers or holes.
+  const grid::Block bg = cartesian("background", 41, -2.0, 2.0);
+  grid::Block sphere = grid::make_sphere("sphere", {25, 17, 9}, 2, 0.5, 1.2, 0.02);
+  sphere.compute_metrics();
+  grid::Block patch = cartesian("patch", 21, 0.15, 0.55);
+  std::array<Face, 6> sf{Face::kOther, Face::kOther, Face::kAxis, Face::kAxis, Face::kWall, Face::kOverset};
+  std::vector<overset::BlockView> v{{&bg, all(Face::kOther)}, {&sphere, sf}, {&patch, all(Face::kOverset)}};
+  const auto c = overset::connect(v);
+  ASSERT_TRUE(c.problems.empty()) << c.problems.front().what;
+  const auto n = sphere.dims();
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < n.nj; ++j)
+      for (int i = 0; i < n.ni; ++i) ASSERT_EQ(c.iblank[1][sphere.index(i, j, k)], overset::kField) << i << j << k;
+  const overset::CellFinder f(v[1]);
+  int checked = 0;
+  for (int k = 2; k < 19; ++k)
+    for (int j = 2; j < 19; ++j)
+      for (int i = 2; i < 19; ++i) {
+        const Vec3 x = patch.point(i, j, k);
+        const auto d = f.find(x);
+        if (!d) continue;
+        int kmax = 0;
+        for (const auto& q : d->nodes) kmax = std::max(kmax, q[2]);
+        if (kmax > 2) continue;
+        ++checked;
+        EXPECT_NE(c.iblank[2][patch.index(i, j, k)], overset::kField) << i << " " << j << " " << k;
+      }
+  EXPECT_GT(checked, 10);
+}
