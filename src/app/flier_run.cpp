@@ -125,12 +125,15 @@ int run_flier_in_fluid(const config::CaseConfig& c, const config::Derived& d, co
     }
     ov.rebuild(when);
   };
+  // The forces of each solid's wall at the current flow level (non-dimensional; torque about the CM),
+  // and their sum as the rigid body's wrench (SI, torque in body axes).
+  std::vector<forces::Wrench> wall_forces(solids.size());
   auto aerodynamic_wrench = [&]() {
     core::Vec3 F = core::Vec3::Zero(), N = core::Vec3::Zero();
-    for (std::size_t b : solids) {
-      const forces::Wrench w = forces::integrate(*solvers[b], 4, p.nu, state.x_G / cm);
-      F += w.force();
-      N += w.torque;
+    for (std::size_t m = 0; m < solids.size(); ++m) {
+      wall_forces[m] = forces::integrate(*solvers[solids[m]], 4, p.nu, state.x_G / cm);
+      F += wall_forces[m].force();
+      N += wall_forces[m].torque;
     }
     dynamics::Wrench out;
     out.F_G = F * force_unit;
@@ -218,9 +221,6 @@ int run_flier_in_fluid(const config::CaseConfig& c, const config::Derived& d, co
   }
 
   SnapshotSeries series(out_dir, c.output.snapshots.keep);
-  const std::int64_t snap_steps = c.output.snapshots.every_steps,
-                     snap_cycles = c.output.snapshots.every_cycles;
-  const std::int64_t per_cycle = std::llround(d.period / dt);
   std::string last_snapshot = restart;
   auto snapshot = [&](std::int64_t n, double t, int phase) {
     const std::string path = series.path(n);
@@ -302,10 +302,7 @@ int run_flier_in_fluid(const config::CaseConfig& c, const config::Derived& d, co
     line.add("dt_wall", core::wall_seconds() - step_wall0, "{:.3f}");
     log.info("{}", line.str());
     const int stopped = parallel::max_over_ranks(core::stop_signal());
-    const bool at_cycle = snap_cycles > 0 && per_cycle > 0 && n % (per_cycle * snap_cycles) == 0;
-    const bool at_step = snap_steps > 0 && n % snap_steps == 0;
-    const bool last = n == d.steps && (snap_steps > 0 || snap_cycles > 0);
-    if (stopped || at_cycle || at_step || last) {
+    if (stopped || snapshot_due(c, d, n)) {
       core::PhaseTimers::Scope scope(timers, "snapshots");
       flush();
       snapshot(n, t, phase_at(c, t - 0.5 * dt, d.period));

@@ -29,6 +29,14 @@ std::string path_in(const std::string& dir, const char* name) {
 
 }  // namespace
 
+bool snapshot_due(const config::CaseConfig& c, const config::Derived& d, std::int64_t n) {
+  const std::int64_t every_steps = c.output.snapshots.every_steps, every_cycles = c.output.snapshots.every_cycles;
+  const std::int64_t per_cycle = c.case_.type == "flier" ? std::llround(d.period / d.dt) : 0;
+  const bool at_cycle = every_cycles > 0 && per_cycle > 0 && n % (per_cycle * every_cycles) == 0;
+  const bool at_step = every_steps > 0 && n % every_steps == 0;
+  return at_cycle || at_step || (n == d.steps && (every_steps > 0 || every_cycles > 0));
+}
+
 int phase_at(const config::CaseConfig& c, double t, double period) {
   const double cycles = t / period;
   for (std::size_t i = 0; i < c.phases.size(); ++i) {
@@ -157,8 +165,6 @@ int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, con
     }
   }
   SnapshotSeries series(out_dir, c.output.snapshots.keep);
-  const std::int64_t snap_steps = c.output.snapshots.every_steps, snap_cycles = c.output.snapshots.every_cycles;
-  const std::int64_t per_cycle = flier ? std::llround(d.period / dt) : 0;
   auto write_row = [&](std::int64_t step, double t) {
     if (csv) csv->row(timeseries_values(step, t, flier ? d.period : 0.0, state, wrench));
   };
@@ -200,10 +206,7 @@ int run_without_fluid(const config::CaseConfig& c, const config::Derived& d, con
       log.debug("{}", line.str());
     }
     const int stopped = parallel::max_over_ranks(core::stop_signal());
-    const bool at_cycle = flier && snap_cycles > 0 && per_cycle > 0 && n % (per_cycle * snap_cycles) == 0;
-    const bool at_step = snap_steps > 0 && n % snap_steps == 0;
-    const bool last = n == d.steps && (snap_steps > 0 || snap_cycles > 0);
-    if (stopped || at_cycle || at_step || last) {
+    if (stopped || snapshot_due(c, d, n)) {
       core::PhaseTimers::Scope scope(timers, "snapshots");
       if (csv) csv->flush();
       const int ph = flier ? phase_at(c, t - 0.5 * dt, d.period) : -1;

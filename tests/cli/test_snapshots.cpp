@@ -206,14 +206,18 @@ TEST(Snapshots, WhatARestartCannotChangeIsRefusedWithExit2) {
 }
 
 TEST(Snapshots, SigtermWritesASnapshotFromWhichTheRunEndsTheSame) {
-  // 300 Stokes steps take a few seconds; the signal comes after 1 s.
+  // 300 Stokes steps take a few seconds; the signal comes 1 s into the stepping.
   const fs::path full = tmp("sig_full"), cut = tmp("sig_cut");
   const std::string c = case_file("validation/stokes_plate.yaml") +
                         " -q --set time.steps=300 --set output.snapshots.every_steps=300 --set output.sample_every_steps=0";
   std::string log;
   ASSERT_EQ(run(bin() + " " + c + " --output " + full.string(), log), 0) << log;
+  // The signal once the run is stepping (its log says so), then 1 s later: on a loaded machine the start-up
+  // alone can take longer than a second, before the handler is installed.
+  const std::string log_file = (cut / "freeflight.log").string();
   const std::string cmd = "sh -c '" + bin() + " " + c + " --output " + cut.string() +
-                          " & pid=$!; sleep 1; kill -TERM $pid; wait $pid'";
+                          " & pid=$!; for i in $(seq 600); do grep -q \"run: unsteady\" " + log_file +
+                          " 2>/dev/null && break; sleep 0.05; done; sleep 1; kill -TERM $pid; wait $pid'";
   const int code = run(cmd, log);
   EXPECT_EQ(code, 0) << log;
   ASSERT_NE(log.find("stopped by SIGTERM"), std::string::npos) << "the run ended before the signal?\n" << log;

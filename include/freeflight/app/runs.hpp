@@ -27,6 +27,10 @@ const std::string& timeseries_units();
 std::vector<double> timeseries_values(std::int64_t step, double t, double period, const dynamics::RigidState& state,
                                       const dynamics::Wrench& wrench);
 
+/// Whether a rigid-body or flier run writes a snapshot after step n: every output.snapshots.every_steps,
+/// at the end of every every_cycles cycles (fliers), and at the last step when either is set.
+bool snapshot_due(const config::CaseConfig& c, const config::Derived& d, std::int64_t n);
+
 /// Index of the phase a step starting at time t (s) belongs to (flier cases): the last one past its end.
 int phase_at(const config::CaseConfig& c, double t, double period);
 
