@@ -21,12 +21,13 @@ freeflight_module(parallel
 
 freeflight_module(config
   SOURCES config/schema.cpp config/diagnostics.cpp config/reader.cpp config/validate.cpp config/writer.cpp
-          config/source.cpp config/derived.cpp
+          config/source.cpp config/derived.cpp config/options.cpp
   DEPS freeflight::core
   PRIVATE_DEPS yaml-cpp)
 
 freeflight_module(kinematics
   SOURCES kinematics/waveform.cpp kinematics/wing_kinematics.cpp kinematics/pose.cpp kinematics/geometry.cpp
+          kinematics/rigid_motion.cpp
   DEPS freeflight::core)
 
 freeflight_module(dynamics
@@ -38,7 +39,7 @@ freeflight_module(grid
   DEPS freeflight::core freeflight::kinematics)
 
 freeflight_module(flow
-  SOURCES flow/flux.cpp flow/solver.cpp
+  SOURCES flow/flux.cpp flow/solver.cpp flow/initial_fields.cpp
   DEPS freeflight::core freeflight::grid)
 
 freeflight_module(overset
@@ -55,10 +56,12 @@ freeflight_module(io
   PRIVATE_DEPS HDF5::HDF5 MPI::MPI_C)
 
 freeflight_module(app
-  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/runs.cpp app/grids.cpp app/flow_run.cpp app/flow_parts.cpp app/flier_run.cpp app/snapshots.cpp
+  SOURCES app/cli.cpp app/driver.cpp app/setup.cpp app/grids.cpp app/snapshots.cpp app/time_loop.cpp app/run_state.cpp
+          app/flow_system.cpp app/probes.cpp app/body_series.cpp app/kinematics_export.cpp
+          app/run_kinds.cpp app/rigid_body_run.cpp app/flow_run.cpp app/flier_run.cpp
   DEPS freeflight::core freeflight::parallel freeflight::config freeflight::kinematics freeflight::dynamics
        freeflight::grid freeflight::flow freeflight::overset freeflight::forces freeflight::io
-  PRIVATE_DEPS CLI11::CLI11 yaml-cpp)
+  PRIVATE_DEPS CLI11::CLI11)
 
 add_executable(freeflight app/main.cpp)
 target_link_libraries(freeflight PRIVATE freeflight::app freeflight::parallel freeflight::core)

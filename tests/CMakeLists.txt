@@ -54,6 +54,10 @@ freeflight_unit_test(unit_config
   SOURCES unit/config/test_loader.cpp unit/config/test_cases.cpp unit/config/test_derived.cpp
   LIBS freeflight::config)
 
+freeflight_unit_test(unit_app
+  SOURCES unit/app/test_time_loop.cpp
+  LIBS freeflight::app)
+
 # The executable as a user runs it: exit codes and messages.
 freeflight_unit_test(cli_tests
   SOURCES cli/test_cli.cpp

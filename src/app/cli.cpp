@@ -70,8 +70,8 @@ std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
     fmt::print(stderr, "freeflight: error: {}\nRun 'freeflight --help' for the options.\n", e.what());
     return 2;
   }
-  if (kin->parsed()) o.command = "kinematics";
-  if (grd->parsed()) o.command = "grid";
+  if (kin->parsed()) o.command = Command::kKinematics;
+  if (grd->parsed()) o.command = Command::kGrid;
   if (o.case_file.empty() && !o.print_case_reference) {
     fmt::print(stderr, "freeflight: error: no case file given\nUsage: freeflight CASE.yaml [options]; "
                        "'freeflight --help' lists the options.\n");

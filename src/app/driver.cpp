@@ -1,14 +1,15 @@
 #include "freeflight/app/driver.hpp"
-#include "freeflight/app/flow_run.hpp"
+#include "freeflight/app/kinematics_export.hpp"
+#include "freeflight/app/run_kinds.hpp"
+#include "freeflight/app/time_loop.hpp"
+#include "freeflight/config/options.hpp"
 #include "freeflight/app/grids.hpp"
 #include "freeflight/grid/plot3d.hpp"
 #include "freeflight/io/grid_file.hpp"
 #include "freeflight/io/snapshot.hpp"
 #include "freeflight/core/signals.hpp"
-#include "freeflight/app/runs.hpp"
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <ctime>
@@ -66,12 +67,6 @@ config::CaseSource read_source(const std::string& path) {
   return source;
 }
 
-std::string yaml_quoted(const std::string& text) {
-  YAML::Emitter e;
-  e << YAML::DoubleQuoted << text;
-  return e.c_str();
-}
-
 std::string resolved_header(const CliOptions& o) {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
@@ -97,7 +92,7 @@ int run(const CliOptions& options) {
   std::vector<config::Override> overrides;
   for (const auto& s : options.sets) overrides.push_back(config::parse_override(s));
   if (!options.output.empty()) {
-    overrides.push_back({"output.directory", yaml_quoted(options.output), "--output " + options.output});
+    overrides.push_back(config::string_override("output.directory", options.output, "--output " + options.output));
   }
 
   core::install_stop_handlers();
@@ -128,7 +123,7 @@ int run(const CliOptions& options) {
     for (std::size_t n = 0; n < blocks.size(); ++n) log.info("  grid {}", grid::describe(blocks[n], quality[n]));
     log.info("  grid generated and checked in {:.2f} s", core::wall_seconds() - t0);
   }
-  if (options.command == "grid") {
+  if (options.command == Command::kGrid) {
     if (!cfg.grid) {
       throw core::InputError(fmt::format("freeflight grid: the case '{}' has no grid section", options.case_file));
     }
@@ -152,24 +147,15 @@ int run(const CliOptions& options) {
     log.info("dry run: the case is valid; nothing was solved");
     return 0;
   }
-  if (options.command == "kinematics") {
-    if (cfg.case_.type != "flier") {
+  if (options.command == Command::kKinematics) {
+    if (config::case_type(cfg) != config::CaseType::kFlier) {
       throw core::InputError(fmt::format("freeflight kinematics needs a flier case; '{}' is a '{}' case",
                                          options.case_file, cfg.case_.type));
     }
     return export_kinematics(cfg, derived, out_dir);
   }
-  const bool no_fluid = cfg.dynamics && cfg.dynamics->aerodynamics != "cfd";
-  if (cfg.case_.type == "rigid_body" || (cfg.case_.type == "flier" && no_fluid)) {
-    return run_without_fluid(cfg, derived, out_dir, blocks, options.restart);
-  }
-  if (cfg.case_.type == "flow") return run_flow(cfg, derived, blocks, out_dir, options.restart);
-  if (cfg.case_.type == "flier") return run_flier_in_fluid(cfg, derived, out_dir, blocks, options.restart);
-  throw core::InputError(fmt::format(
-      "running '{}' cases with the flow solver is not implemented yet in freeflight {} (this version runs "
-      "rigid_body cases, fliers with dynamics.aerodynamics none or constant, and `freeflight kinematics`; "
-      "--dry-run validates any case)",
-      cfg.case_.type, kVersion));
+  const std::unique_ptr<RunKind> kind = make_run_kind(cfg, derived, blocks);
+  return run_time_loop(*kind, cfg, derived, out_dir, options.restart);
 }
 
 }  // namespace freeflight::app

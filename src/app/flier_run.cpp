@@ -1,45 +1,38 @@
-// A flier in the fluid: design.md's step, explicit coupling (the rigid body advances with the wrench of
-// the previous flow step, held or linear over the step's RK4 sub-steps).
+// The flier in the fluid: design.md's step, explicit coupling (the rigid body advances with the wrench
+// of the previous flow step, held or linear over the step's RK4 sub-steps).
 //
 //   state(t_n)   = dynamics.advance(state(t_n-1), wrench(t_n-2), wrench(t_n-1))   free phases only
 //   poses(t_n)   = kinematics at t_n in the CM frame of state(t_n)
-//   grids.move(poses); connectivity rebuilt
+//   blocks moved to the poses; connectivity rebuilt
 //   flow.step(t_n-1 -> t_n)
 //   wrench(t_n)  = forces on the body and wing walls (about the CM; N in body axes), SI
 #include <fmt/format.h>
 
 #include <cmath>
 #include <filesystem>
-#include <memory>
-#include <numbers>
 
-#include "freeflight/app/flow_parts.hpp"
-#include "freeflight/app/runs.hpp"
+#include "freeflight/app/body_series.hpp"
+#include "freeflight/app/flow_system.hpp"
+#include "freeflight/app/run_kinds.hpp"
+#include "freeflight/app/run_state.hpp"
 #include "freeflight/app/setup.hpp"
-#include "freeflight/app/snapshots.hpp"
+#include "freeflight/config/options.hpp"
 #include "freeflight/core/error.hpp"
-#include "freeflight/core/logger.hpp"
-#include "freeflight/core/progress.hpp"
-#include "freeflight/core/signals.hpp"
-#include "freeflight/io/timeseries.hpp"
 #include "freeflight/parallel/environment.hpp"
 
 namespace freeflight::app {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using kinematics::FrameMotion;
 
-std::string path_in(const std::string& dir, const char* name) {
-  return (std::filesystem::path(dir) / name).string();
-}
-
-/// The flier's CM frame of a rigid-body state, with the accelerations of its rate.
-kinematics::FrameMotion cm_frame(const dynamics::RigidBody& body, const dynamics::RigidState& s,
-                                 const dynamics::Wrench& w, bool moving) {
-  kinematics::FrameMotion f;
+/// The flier's CM frame of a rigid-body state, with the accelerations of its rate (held still when
+/// tethered).
+FrameMotion cm_frame(const dynamics::RigidBody& body, const dynamics::RigidState& s, const dynamics::Wrench& w,
+                     bool moving) {
+  FrameMotion f;
   f.R = core::rotation_matrix(s.e);
   f.p = s.x_G;
-  if (!moving) return f;  // tethered: held where it is
+  if (!moving) return f;
   f.v = s.v_G;
   f.w = f.R * s.w_B;
   const dynamics::RigidState rate = body.rate(s, w);
@@ -48,279 +41,175 @@ kinematics::FrameMotion cm_frame(const dynamics::RigidBody& body, const dynamics
   return f;
 }
 
-}  // namespace
-
-int run_flier_in_fluid(const config::CaseConfig& c, const config::Derived& d, const std::string& out_dir,
-                       const std::vector<grid::Block>& blocks, const std::string& restart) {
-  auto& log = core::logger();
-  if (parallel::world_size() > 1) {
-    throw core::InputError(
-        "a flier in the fluid runs on one rank so far (the parallel overset exchange is not built "
-        "yet); run it without mpirun or with -n 1");
+/// The frame of a flier's part that a block is attached to (nullptr: the block stays put).
+const FrameMotion* frame_of(const kinematics::FlierPose::Global& g, config::Attachment a) {
+  switch (a) {
+    case config::Attachment::kBody: return &g.body;
+    case config::Attachment::kRightWing: return &g.right_wing;
+    case config::Attachment::kLeftWing: return &g.left_wing;
+    default: return nullptr;
   }
-  const std::size_t nblocks = blocks.size();
-  if (nblocks < 2)
-    throw core::InputError("a flier in the fluid needs a background block and the flier's blocks");
-  const double cm = *c.flier->mean_chord, U = d.u_ref, tref = d.t_ref, rho = c.fluid.density;
-  const double force_unit = rho * U * U * cm * cm, torque_unit = force_unit * cm;
-  const config::FlowConfig fc = c.flow ? *c.flow : config::FlowConfig{};
-  const flow::FlowParams p = flow_params(fc, d.reynolds);
-  OversetCoupling ov(c, nblocks);
-  Solvers solvers;
-  make_overset_solvers(c, blocks, p, ov, solvers);
-  std::vector<io::Hyperslab> parts(nblocks);
-  std::vector<std::string> names;
-  std::vector<std::array<int, 3>> dims;
-  for (std::size_t b = 0; b < nblocks; ++b) {
-    const grid::Dims gn = blocks[b].dims();
-    parts[b].global = parts[b].count = {gn.ni, gn.nj, gn.nk};
-    names.push_back(blocks[b].name());
-    dims.push_back(parts[b].global);
+}
+
+class FlierRun final : public RunKind {
+ public:
+  FlierRun(const config::CaseConfig& c, const config::Derived& d, const std::vector<grid::Block>& blocks)
+      : m_c(c), m_d(d), m_fc(c.flow ? *c.flow : config::FlowConfig{}), m_cm(*c.flier->mean_chord),
+        m_force_unit(c.fluid.density * d.u_ref * d.u_ref * m_cm * m_cm), m_flow(c, blocks, flow_params(m_fc, d.reynolds)),
+        m_body(make_rigid_body(c)), m_mode(make_wrench_mode(c)), m_pose(make_flier_pose(c, d)),
+        m_start(m_pose.global(c.time.start, initial_cm_frame(c))), m_phases(c, d.period) {
+    for (const auto& b : c.grid->blocks) m_attached.push_back(config::attachment(b));
+    m_state = make_initial_state(c, m_body);
   }
-  const std::string blocks_text = block_list(names, dims);
-  const std::vector<std::size_t> solids = solid_blocks(c, blocks);
 
-  const dynamics::RigidBody body = make_rigid_body(c);
-  const dynamics::WrenchMode mode = make_wrench_mode(c);
-  const int substeps = static_cast<int>(c.dynamics->substeps);
-  const kinematics::FlierPose pose = make_flier_pose(c, d);
-  dynamics::RigidState state = make_initial_state(c, body);
-  dynamics::Wrench wrench, wrench_before;  // at the last two flow levels
-  const double dt = d.dt, t0 = c.time.start;
-
-  // Where build_grids placed the attached blocks: the frames at the start in the initial CM frame.
-  kinematics::FrameMotion cm0;
-  {
-    const config::InitialState& i = c.dynamics->initial;
-    cm0.R = core::matrix_from_attitude({i.yaw_deg * kDeg, i.pitch_deg * kDeg, i.roll_deg * kDeg});
-    cm0.p = core::Vec3(i.position[0], i.position[1], i.position[2]);
+  Clock clock() const override { return body_clock(m_c, m_d, true); }
+  std::string banner() const override {
+    return fmt::format("run: flier in the fluid, {} steps of dt = {:.6g} s = {:.6g} t_ref (Re = {:.6g}), {} RK4 sub-steps",
+                       m_d.steps, m_d.dt_case, m_d.dt_flow, m_d.reynolds, m_c.dynamics->substeps);
   }
-  const kinematics::FlierPose::Global start = pose.global(t0, cm0);
-  auto frame_of = [&](const kinematics::FlierPose::Global& g,
-                      const std::string& attached) -> const kinematics::FrameMotion* {
-    if (attached == "body") return &g.body;
-    if (attached == "right_wing") return &g.right_wing;
-    if (attached == "left_wing") return &g.left_wing;
-    return nullptr;
-  };
-  // Moves every attached block to its frame at t (SI frames; the solver's motion is non-dimensional and
-  // relative to the block's first position: x = R x0 + p).
-  auto place = [&](double t, const kinematics::FrameMotion& cm_now, const std::string& when) {
-    const kinematics::FlierPose::Global now = pose.global(t, cm_now);
-    for (std::size_t b = 0; b < nblocks; ++b) {
-      const std::string& att = c.grid->blocks[b].attached_to;
-      const kinematics::FrameMotion* f0 = frame_of(start, att);
-      const kinematics::FrameMotion* f = frame_of(now, att);
-      if (!f0 || !f) continue;
-      flow::RigidMotion m;
-      m.R = f->R * f0->R.transpose();
-      const core::Vec3 p_frame = f->p / cm;
-      m.p = p_frame - m.R * (f0->p / cm);
-      m.w = f->w * tref;
-      m.alpha = f->alpha * tref * tref;
-      const core::Vec3 r = m.p - p_frame;  // from the frame's origin to the point the solver calls p
-      m.v = f->v / U + m.w.cross(r);
-      m.a = f->a * tref / U + m.alpha.cross(r) + m.w.cross(m.w.cross(r));
-      solvers[b]->set_motion(m);
-    }
-    ov.rebuild(when);
-  };
-  // The forces of each solid's wall at the current flow level (non-dimensional; torque about the CM),
-  // and their sum as the rigid body's wrench (SI, torque in body axes).
-  std::vector<forces::Wrench> wall_forces(solids.size());
-  auto aerodynamic_wrench = [&]() {
-    core::Vec3 F = core::Vec3::Zero(), N = core::Vec3::Zero();
-    for (std::size_t m = 0; m < solids.size(); ++m) {
-      wall_forces[m] = forces::integrate(*solvers[solids[m]], 4, p.nu, state.x_G / cm);
-      F += wall_forces[m].force();
-      N += wall_forces[m].torque;
-    }
-    dynamics::Wrench out;
-    out.F_G = F * force_unit;
-    out.N_B = core::rotation_matrix(state.e).transpose() * (N * torque_unit);
-    return out;
-  };
-  auto is_free = [&](int phase) { return c.phases[static_cast<std::size_t>(phase)].mode == "free"; };
+  std::string block_list() const override { return m_flow.block_list(); }
 
-  std::int64_t first_step = 0;
-  std::string earlier_dir;
-  if (!restart.empty()) {
-    const io::SnapshotReader r(restart);
-    check_restart(r, c, d, blocks_text);
-    read_rigid_body(r, state, wrench);
-    wrench_before = wrench;
-    if (r.has("rigid_body", "F_G_previous") && r.has("rigid_body", "N_B_previous")) {
-      const auto F = r.vector("rigid_body", "F_G_previous"), N = r.vector("rigid_body", "N_B_previous");
-      if (F.size() == 3 && N.size() == 3) {
-        wrench_before.F_G = core::Vec3(F[0], F[1], F[2]);
-        wrench_before.N_B = core::Vec3(N[0], N[1], N[2]);
-      }
-    }
-    first_step = r.info().step;
+  void start() override {
+    place(m_c.time.start, cm_frame(m_body, m_state, m_wrench, false), "at the start");
+    const flow::State q0(m_fc.initial_pressure, m_fc.initial_velocity[0], m_fc.initial_velocity[1],
+                         m_fc.initial_velocity[2]);
+    m_flow.initialize([&](flow::BlockSolver& s) { s.initialize(q0, m_c.time.start / m_d.t_ref); });
+    m_wrench = aerodynamic_wrench();
+    m_wrench_before = m_wrench;
+  }
+  std::int64_t restore(const io::SnapshotReader& r) override {
+    read_body_state(r, state());
     const double t = r.info().time;
-    const int phase = phase_at(c, t - 0.5 * dt, d.period);
-    place(t, cm_frame(body, state, wrench, is_free(phase)), "at the snapshot's time");
-    read_blocks(r, solvers, parts);
-    earlier_dir = std::filesystem::path(restart).parent_path().parent_path().string();
-    log.info("restart from {}: step {}, t = {:.9g} s, t/T = {:.6g}, phase {}", restart, first_step, t,
-             r.info().cycle, r.info().phase);
-  } else {
-    place(t0, cm_frame(body, state, wrench, false), "at the start");
-    for (int pass = 0; pass < 2; ++pass)
-      for (auto& s : solvers) {
-        s->initialize(flow::State(fc.initial_pressure, fc.initial_velocity[0], fc.initial_velocity[1],
-                                  fc.initial_velocity[2]),
-                      t0 / tref);
-      }
+    const bool free = is_free(m_phases.of_snapshot(t, m_d.dt_case));
+    place(t, cm_frame(m_body, m_state, m_wrench, free), "at the snapshot's time");
+    read_flow_state(r, state());
+    return r.info().step;
   }
-
-  // Outputs: the rigid body's time series, the flow's history, the forces of each solid.
-  const bool root = parallel::world_rank() == 0;
-  std::unique_ptr<io::CsvWriter> csv, history, force_csv;
-  if (root) {
-    auto open = [&](const char* name, const std::vector<std::string>& columns, const std::string& units) {
-      return open_series(out_dir, name, columns, units, restart.empty() ? -1 : first_step, earlier_dir);
-    };
-    csv = open("timeseries.csv", timeseries_columns(), timeseries_units());
-    history = open(
-        "flow_history.csv",
-        {"step", "t", "subiterations", "relative_residual", "res_p", "res_u", "res_v", "res_w", "max_div"},
+  void open(TimeSeries& series) override {
+    m_csv = series.open("timeseries.csv", timeseries_columns(), timeseries_units());
+    m_history = series.open(
+        "flow_history.csv", {"step", "t", "subiterations", "relative_residual", "res_p", "res_u", "res_v", "res_w", "max_div"},
         "freeflight flow history of a flier, t [s]; the rest non-dimensional (u_ref, c_m): subiterations, "
         "relative_residual (largest over the blocks, relative to its peak in the step), res_* RMS of R/V "
         "per equation and max_div = max |div u| [u_ref/c_m] (largest over the blocks)");
-    force_csv = open(
+    m_forces = series.open(
         "forces.csv", {"step", "t", "block", "Fx", "Fy", "Fz", "Fpx", "Fpy", "Fpz", "Nx", "Ny", "Nz"},
         "freeflight surface forces of each solid's wall (block = index in grid.blocks), SI, global axes: t "
         "[s]; F the fluid's force on the wall [N], Fp its pressure part [N]; N its torque about the flier's "
         "CM [N m]");
   }
-  auto rows = [&](std::int64_t n, double t, const flow::IterationStats& st) {
-    if (!root) return;
-    csv->row(timeseries_values(n, t, d.period, state, wrench));
-    if (n > 0) {
-      history->row({double(n), t, double(st.iterations), st.relative_residual, st.residual[0], st.residual[1],
-                    st.residual[2], st.residual[3], st.max_divergence});
-    }
-    for (std::size_t b : solids) {
-      const forces::Wrench w = forces::integrate(*solvers[b], 4, p.nu, state.x_G / cm);
-      const core::Vec3 F = w.force() * force_unit, Fp = w.pressure * force_unit, N = w.torque * torque_unit;
-      force_csv->row(
-          {double(n), t, double(b), F.x(), F.y(), F.z(), Fp.x(), Fp.y(), Fp.z(), N.x(), N.y(), N.z()});
-    }
-  };
-  auto flush = [&]() {
-    if (!root) return;
-    csv->flush();
-    history->flush();
-    force_csv->flush();
-  };
-  if (first_step == 0) {
-    wrench = aerodynamic_wrench();
-    wrench_before = wrench;
-    rows(0, t0, {});
-  }
 
-  SnapshotSeries series(out_dir, c.output.snapshots.keep);
-  std::string last_snapshot = restart;
-  auto snapshot = [&](std::int64_t n, double t, int phase) {
-    const std::string path = series.path(n);
-    std::vector<io::XdmfBlock> xdmf;
-    {
-      io::SnapshotWriter w(path);
-      w.info(snapshot_info(c, n, t, dt, t / d.period, c.phases[static_cast<std::size_t>(phase)].name,
-                           solvers[0]->time_levels()));
-      w.attribute("/", "blocks", blocks_text);
-      xdmf = write_blocks(w, solvers, parts);
-      write_rigid_body(w, state, wrench);
-      // The wrench one flow step earlier: the start of the next step's linear interpolation.
-      w.vector("rigid_body", "F_G_previous",
-               {wrench_before.F_G.x(), wrench_before.F_G.y(), wrench_before.F_G.z()},
-               "N (aerodynamic force one step earlier, global axes)");
-      w.vector("rigid_body", "N_B_previous",
-               {wrench_before.N_B.x(), wrench_before.N_B.y(), wrench_before.N_B.z()},
-               "N m (aerodynamic torque about the CM one step earlier, body axes)");
-      w.commit();
-    }
-    series.add(n, t, xdmf);
-    last_snapshot = path;
-    log.info("snapshot written: {} (step {}, t/T = {:.6g}, phase {})", path, n, t / d.period,
-             c.phases[static_cast<std::size_t>(phase)].name);
-  };
-
-  log.info(
-      "run: flier in the fluid, {} steps of dt = {:.6g} s = {:.6g} t_ref (Re = {:.6g}), {} RK4 sub-steps",
-      d.steps, dt, d.dt_nd, d.reynolds, substeps);
-  core::PhaseTimers timers;
-  core::Progress progress(std::max<std::int64_t>(d.steps - first_step, 1), c.output.progress_interval_s);
-  const double wall0 = core::wall_seconds();
-  int last_phase = -1;
-  for (std::int64_t n = first_step + 1; n <= d.steps; ++n) {
-    const double t_start = t0 + static_cast<double>(n - 1) * dt, t = t0 + static_cast<double>(n) * dt;
-    const int phase = phase_at(c, t_start, d.period);
-    const bool free = is_free(phase);
-    if (phase != last_phase) {
-      log.info("phase={} mode={} from t/T={:.6g}", c.phases[static_cast<std::size_t>(phase)].name,
-               c.phases[static_cast<std::size_t>(phase)].mode, t_start / d.period);
-      last_phase = phase;
-    }
-    const double step_wall0 = core::wall_seconds();
+  /// The paper's step: rigid body -> kinematics and placement -> connectivity -> flow -> forces.
+  bool advance(std::int64_t n, double t, Timers& timers) override {
+    const bool free = is_free(m_phases.at(clock().time(n - 1)));
     if (free) {
-      core::PhaseTimers::Scope scope(timers, "dynamics");
-      state = body.advance(state, dt, substeps, wrench_before, wrench, mode);
-      if (!state.x_G.allFinite() || !state.w_B.allFinite() || !state.e.allFinite()) {
-        throw core::DivergedError(
-            fmt::format("the rigid-body state is not finite after step {} (t = {:.6g} s)", n, t));
-      }
+      Timers::Scope scope(timers, "dynamics");
+      advance_body(n, t);
     }
-    flow::IterationStats st;
-    try {
-      {
-        core::PhaseTimers::Scope scope(timers, "overset");
-        place(t, cm_frame(body, state, wrench, free),
-              fmt::format("at step {} (t/T = {:.6g})", n, t / d.period));
-      }
-      core::PhaseTimers::Scope scope(timers, "flow");
-      st = step_blocks(solvers, d.dt_nd, t / tref, p.max_subiterations);
-      for (const auto& s : solvers) s->check_finite(fmt::format("step {}", n));
-    } catch (const core::DivergedError& e) {
-      throw core::DivergedError(fmt::format(
-          "step {} (t/T = {:.6g}): {}{}", n, t / d.period, e.what(),
-          last_snapshot.empty() ? std::string() : "; the last good snapshot is kept: " + last_snapshot));
-    }
-    wrench_before = wrench;
-    wrench = aerodynamic_wrench();
     {
-      core::PhaseTimers::Scope scope(timers, "output");
-      if (n % c.output.timeseries_every_steps == 0 || n == d.steps) rows(n, t, st);
+      Timers::Scope scope(timers, "overset");
+      place(t, cm_frame(m_body, m_state, m_wrench, free), fmt::format("at step {} (t/T = {:.6g})", n, t / m_d.period));
     }
-    core::KeyValueLine line;
-    line.add("step", n)
-        .add("t/T", t / d.period, "{:.5f}")
-        .add("it", static_cast<std::int64_t>(st.iterations));
-    line.add("res", st.relative_residual, "{:.2e}").add("div", st.max_divergence, "{:.2e}");
-    line.add("Fz", wrench.F_G.z(), "{:.4e}").add("z", state.x_G.z(), "{:.4e}");
-    line.add("dt_wall", core::wall_seconds() - step_wall0, "{:.3f}");
-    log.info("{}", line.str());
-    const int stopped = parallel::max_over_ranks(core::stop_signal());
-    if (stopped || snapshot_due(c, d, n)) {
-      core::PhaseTimers::Scope scope(timers, "snapshots");
-      flush();
-      snapshot(n, t, phase_at(c, t - 0.5 * dt, d.period));
+    {
+      Timers::Scope scope(timers, "flow");
+      m_stats = m_flow.step(m_d.dt_flow, t / m_d.t_ref);
+      m_flow.check_finite(fmt::format("step {}", n));
     }
-    if (stopped) {
-      flush();
-      log.warn("stopped by {} after step {} of {} (t/T = {:.6g}); continue with --restart {}",
-               core::signal_name(stopped), n, d.steps, t / d.period, series.path(n));
-      return 0;
-    }
-    if (auto pr = progress.update(n - first_step, core::wall_seconds() - wall0)) log.info("{}", *pr);
+    m_wrench_before = m_wrench;
+    m_wrench = aerodynamic_wrench();
+    return true;
   }
-  flush();
-  const double wall = core::wall_seconds() - wall0;
-  log.info("done: {} steps in {:.2f} s wall; final X = [{:.9g}, {:.9g}, {:.9g}] m; timeseries: {}", d.steps,
-           wall, state.x_G.x(), state.x_G.y(), state.x_G.z(), path_in(out_dir, "timeseries.csv"));
-  for (const auto& l : timers.report(wall)) log.info("{}", l);
-  return 0;
+  void rows(std::int64_t n, double t) override {
+    if (!m_csv) return;
+    m_csv->row(timeseries_values(n, t, m_d.period, m_state, m_wrench));
+    const flow::IterationStats& st = m_stats;
+    if (n > 0) {
+      m_history->row({double(n), t, double(st.iterations), st.relative_residual, st.residual[0], st.residual[1],
+                      st.residual[2], st.residual[3], st.max_divergence});
+    }
+    const double torque_unit = m_force_unit * m_cm;
+    for (std::size_t b : m_flow.solids()) {
+      const forces::Wrench w = m_flow.wall_forces(b, m_state.x_G / m_cm);
+      const core::Vec3 F = w.force() * m_force_unit, Fp = w.pressure * m_force_unit, N = w.torque * torque_unit;
+      m_forces->row({double(n), t, double(b), F.x(), F.y(), F.z(), Fp.x(), Fp.y(), Fp.z(), N.x(), N.y(), N.z()});
+    }
+  }
+  void step_line(std::int64_t n, double t, core::KeyValueLine& line) const override {
+    line.add("step", n).add("t/T", t / m_d.period, "{:.5f}").add("it", static_cast<std::int64_t>(m_stats.iterations));
+    line.add("res", m_stats.relative_residual, "{:.2e}").add("div", m_stats.max_divergence, "{:.2e}");
+    line.add("Fz", m_wrench.F_G.z(), "{:.4e}").add("z", m_state.x_G.z(), "{:.4e}");
+  }
+  std::vector<io::XdmfBlock> write_state(io::SnapshotWriter& w) override { return app::write_state(w, state()); }
+  SnapshotLabel label(std::int64_t, double t) const override {
+    return {t / m_d.period, m_phases.of_snapshot(t, m_d.dt_case).name, m_flow.solver(0).time_levels()};
+  }
+  std::string finish(std::int64_t, double) override {
+    return fmt::format("final X = [{:.9g}, {:.9g}, {:.9g}] m; timeseries: {}", m_state.x_G.x(), m_state.x_G.y(),
+                       m_state.x_G.z(), (std::filesystem::path(m_c.output.directory) / "timeseries.csv").string());
+  }
+
+ private:
+  RunState state() { return RunState{&m_flow, &m_state, &m_wrench, &m_wrench_before}; }
+  static bool is_free(const config::PhaseConfig& p) { return config::phase_mode(p) == config::PhaseMode::kFree; }
+
+  void advance_body(std::int64_t n, double t) {
+    m_state = m_body.advance(m_state, m_d.dt_case, static_cast<int>(m_c.dynamics->substeps), m_wrench_before, m_wrench, m_mode);
+    if (!m_state.x_G.allFinite() || !m_state.w_B.allFinite() || !m_state.e.allFinite()) {
+      throw core::DivergedError(fmt::format("the rigid-body state is not finite after step {} (t = {:.6g} s)", n, t));
+    }
+  }
+  /// Moves every attached block to its part's frame at t (SI frames; the blocks are non-dimensional and
+  /// placed relative to where they were made) and connects the blocks there.
+  void place(double t, const FrameMotion& cm_now, const std::string& when) {
+    const kinematics::FlierPose::Global now = m_pose.global(t, cm_now);
+    for (std::size_t b = 0; b < m_flow.size(); ++b) {
+      const FrameMotion *f0 = frame_of(m_start, m_attached[b]), *f = frame_of(now, m_attached[b]);
+      if (f0 && f) m_flow.block(b).move(kinematics::placement(*f0, *f, m_cm, m_d.t_ref, m_d.u_ref));
+    }
+    m_flow.moved(when);
+  }
+  /// The solids' walls' forces summed as the rigid body's wrench: SI, torque about the CM in body axes.
+  dynamics::Wrench aerodynamic_wrench() const {
+    core::Vec3 F = core::Vec3::Zero(), N = core::Vec3::Zero();
+    for (std::size_t b : m_flow.solids()) {
+      const forces::Wrench w = m_flow.wall_forces(b, m_state.x_G / m_cm);
+      F += w.force();
+      N += w.torque;
+    }
+    dynamics::Wrench out;
+    out.F_G = F * m_force_unit;
+    out.N_B = core::rotation_matrix(m_state.e).transpose() * (N * (m_force_unit * m_cm));
+    return out;
+  }
+
+  const config::CaseConfig& m_c;
+  const config::Derived& m_d;
+  const config::FlowConfig m_fc;
+  const double m_cm, m_force_unit;
+  FlowSystem m_flow;
+  const dynamics::RigidBody m_body;
+  const dynamics::WrenchMode m_mode;
+  const kinematics::FlierPose m_pose;
+  const kinematics::FlierPose::Global m_start;  ///< the parts' frames where the grid placed the blocks
+  std::vector<config::Attachment> m_attached;
+  PhaseLog m_phases;
+  dynamics::RigidState m_state;
+  dynamics::Wrench m_wrench, m_wrench_before;  ///< at the last two flow levels
+  flow::IterationStats m_stats;
+  io::CsvWriter *m_csv = nullptr, *m_history = nullptr, *m_forces = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<RunKind> make_flier_run(const config::CaseConfig& c, const config::Derived& d,
+                                        const std::vector<grid::Block>& blocks) {
+  if (parallel::world_size() > 1) {
+    throw core::InputError(
+        "a flier in the fluid runs on one rank so far (the parallel overset exchange is not built "
+        "yet); run it without mpirun or with -n 1");
+  }
+  if (blocks.size() < 2) throw core::InputError("a flier in the fluid needs a background block and the flier's blocks");
+  return std::make_unique<FlierRun>(c, d, blocks);
 }
 
 }  // namespace freeflight::app

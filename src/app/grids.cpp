@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "freeflight/app/setup.hpp"
+#include "freeflight/config/options.hpp"
 #include "freeflight/core/error.hpp"
 #include "freeflight/grid/generators.hpp"
 #include "freeflight/grid/plot3d.hpp"
@@ -14,7 +15,6 @@
 namespace freeflight::app {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 grid::Dims dims_of(const config::BlockConfig& b) {
   const auto& n = *b.dims;
@@ -47,24 +47,20 @@ std::vector<grid::Block> build_grids(const config::CaseConfig& c, const config::
   std::vector<grid::Block> blocks;
   if (!c.grid) return blocks;
   const int g = static_cast<int>(c.grid->ghost_layers);
-  const bool flier = c.case_.type == "flier";
+  const bool flier = config::case_type(c) == config::CaseType::kFlier;
   // Flier geometry in reference lengths (the mean chord).
   const double c_m = flier ? *c.flier->mean_chord : 1.0;
   const double unit = flier ? planform_unit(c) / c_m : 1.0;  // L_w in L_ref
   kinematics::FlierPose::Global pose;
   if (flier) {
-    const kinematics::FlierPose fp = make_flier_pose(c, d);
-    const config::InitialState& i = c.dynamics->initial;
-    kinematics::FrameMotion cm;
-    cm.R = core::matrix_from_attitude({i.yaw_deg * kDeg, i.pitch_deg * kDeg, i.roll_deg * kDeg});
-    cm.p = core::Vec3(i.position[0], i.position[1], i.position[2]);
-    pose = fp.global(c.time.start, cm);
+    pose = make_flier_pose(c, d).global(c.time.start, initial_cm_frame(c));
   }
   for (std::size_t n = 0; n < c.grid->blocks.size(); ++n) {
     const config::BlockConfig& bc = c.grid->blocks[n];
     const std::string what = fmt::format("grid.blocks[{}] ('{}')", n, bc.name);
     grid::Block b;
-    if (bc.generator == "cartesian") {
+    const config::Generator gen = config::generator(bc);
+    if (gen == config::Generator::kCartesian) {
       const auto& cg = *bc.cartesian;
       std::array<std::vector<double>, 3> axes;
       const char* names = "xyz";
@@ -83,24 +79,24 @@ std::vector<grid::Block> build_grids(const config::CaseConfig& c, const config::
         }
       }
       b = grid::make_cartesian(bc.name, axes, g);
-    } else if (bc.generator == "sphere") {
+    } else if (gen == config::Generator::kSphere) {
       const auto& s = *bc.sphere;
       b = grid::make_sphere(bc.name, dims_of(bc), g, s.radius, s.outer_radius, s.wall_spacing);
-    } else if (bc.generator == "body") {
+    } else if (gen == config::Generator::kBody) {
       const auto& s = *bc.body;
-      b = grid::make_tube_grid(bc.name, dims_of(bc), g, grid::fly_body_shape(unit, s.shape == "ellipsoid"),
+      b = grid::make_tube_grid(bc.name, dims_of(bc), g, grid::fly_body_shape(unit, config::body_shape(s) == config::BodyShape::kEllipsoid),
                                s.wall_spacing, s.outer_distance);
-    } else if (bc.generator == "wing") {
+    } else if (gen == config::Generator::kWing) {
       const auto& s = *bc.wing;
       b = grid::make_tube_grid(bc.name, dims_of(bc), g, grid::fly_wing_shape(unit, s.thickness), s.wall_spacing,
                                s.outer_distance);
-      if (s.side == "left") mirror_y(b);
-    } else if (bc.generator == "plot3d") {
+      if (config::wing_side(s) == config::WingSide::kLeft) mirror_y(b);
+    } else if (gen == config::Generator::kPlot3d) {
       const auto& s = *bc.plot3d;
       const std::filesystem::path p = std::filesystem::path(s.file).is_absolute()
                                           ? std::filesystem::path(s.file)
                                           : std::filesystem::path(case_dir) / s.file;
-      auto read = grid::read_plot3d(p.string(), s.format == "binary", g);
+      auto read = grid::read_plot3d(p.string(), config::plot3d_format(s) == config::Plot3dFormat::kBinary, g);
       if (s.block >= static_cast<std::int64_t>(read.size())) {
         throw core::InputError(fmt::format("{}: the Plot3D file '{}' has {} blocks, no block {}", what, p.string(),
                                            read.size(), s.block));
@@ -117,9 +113,11 @@ std::vector<grid::Block> build_grids(const config::CaseConfig& c, const config::
       b = std::move(named);
     }
     // Body and wing blocks are generated in their own frames: place them by the flier's pose.
-    if (flier && bc.attached_to != "none") {
-      const kinematics::FrameMotion& f =
-          bc.attached_to == "body" ? pose.body : (bc.attached_to == "right_wing" ? pose.right_wing : pose.left_wing);
+    const config::Attachment att = config::attachment(bc);
+    if (flier && att != config::Attachment::kNone) {
+      const kinematics::FrameMotion& f = att == config::Attachment::kBody        ? pose.body
+                                         : att == config::Attachment::kRightWing ? pose.right_wing
+                                                                                 : pose.left_wing;
       transform(b, f.R, f.p / c_m);
     }
     b.compute_metrics();
@@ -132,7 +130,7 @@ std::vector<grid::Quality> check_grids(const config::CaseConfig& c, const config
                                        const std::vector<grid::Block>& blocks) {
   std::vector<grid::Quality> out;
   for (std::size_t n = 0; n < blocks.size(); ++n) {
-    const bool wall = c.grid->blocks[n].boundaries.kmin.type == "wall";
+    const bool wall = config::boundary_type(c.grid->blocks[n].boundaries.kmin) == config::BoundaryType::kWall;
     out.push_back(grid::assess(blocks[n], wall, d.reynolds));
     grid::require_positive_volumes(blocks[n], out.back());
   }

@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "freeflight/config/options.hpp"
 #include "freeflight/kinematics/geometry.hpp"
 
 namespace freeflight::app {
@@ -33,11 +34,9 @@ dynamics::RigidBody make_rigid_body(const config::CaseConfig& c) {
       for (int j = 0; j < 3; ++j) J(i, j) = (*f.inertia_tensor)[i][j];
   }
   dynamics::FrozenDofs frozen;
-  const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   for (const auto& dof : c.dynamics->frozen) {
-    for (int i = 0; i < 6; ++i) {
-      if (dof == names[i]) (i < 3 ? frozen.translation[i] : frozen.rotation[i - 3]) = true;
-    }
+    const int i = config::frozen_dof(dof);
+    (i < 3 ? frozen.translation[i] : frozen.rotation[i - 3]) = true;
   }
   return dynamics::RigidBody(f.mass, J, Vec3(0.0, 0.0, -f.gravity), frozen);
 }
@@ -54,7 +53,20 @@ dynamics::RigidState make_initial_state(const config::CaseConfig& c, const dynam
 }
 
 dynamics::WrenchMode make_wrench_mode(const config::CaseConfig& c) {
-  return c.dynamics->wrench_interpolation == "linear" ? dynamics::WrenchMode::kLinear : dynamics::WrenchMode::kHold;
+  return config::wrench_interpolation(*c.dynamics) == config::WrenchInterpolation::kLinear ? dynamics::WrenchMode::kLinear
+                                                                                         : dynamics::WrenchMode::kHold;
+}
+
+kinematics::FrameMotion initial_cm_frame(const config::CaseConfig& c) {
+  const config::InitialState& i = c.dynamics->initial;
+  kinematics::FrameMotion cm;
+  cm.R = core::matrix_from_attitude({i.yaw_deg * kDeg, i.pitch_deg * kDeg, i.roll_deg * kDeg});
+  cm.p = vec(i.position);
+  return cm;
+}
+
+kinematics::PrescribedMotion make_prescribed_motion(const config::BlockMotion& m) {
+  return {vec(m.velocity), vec(m.angular_velocity), vec(m.center), m.angular_frequency};
 }
 
 double planform_unit(const config::CaseConfig& c) {
@@ -75,7 +87,7 @@ double wing_mass_fraction(const config::CaseConfig& c) {
 kinematics::FlierPose make_flier_pose(const config::CaseConfig& c, const config::Derived& d) {
   const config::KinematicsConfig& k = *c.kinematics;
   std::shared_ptr<const kinematics::Waveform> base;
-  if (k.waveform == "berman_wang") {
+  if (config::waveform(k) == config::Waveform::kBermanWang) {
     const auto& b = *k.berman_wang;
     base = std::make_shared<kinematics::BermanWangWaveform>(kinematics::BermanWangParameters{
         b.phi_m * kDeg, b.phi_k, b.phi_0 * kDeg, b.phi_phase * kDeg, b.theta_m * kDeg, b.theta_phase * kDeg,

@@ -10,6 +10,7 @@
 
 #include "freeflight/app/cli.hpp"
 #include "freeflight/config/loader.hpp"
+#include "freeflight/config/options.hpp"
 #include "freeflight/core/error.hpp"
 #include "freeflight/core/files.hpp"
 #include "freeflight/core/logger.hpp"
@@ -76,28 +77,11 @@ void SnapshotSeries::add(std::int64_t step, double time, const std::vector<io::X
   core::write_file_atomically((fs::path(m_out) / "snapshots.xmf").string(), io::xdmf_series(series, blocks));
 }
 
-io::SnapshotInfo snapshot_info(const config::CaseConfig& c, std::int64_t step, double time, double dt, double cycle,
-                               const std::string& phase, int time_levels) {
-  io::SnapshotInfo i;
-  i.code_version = version_text();
-  i.case_name = c.case_.name;
-  i.case_type = c.case_.type;
-  i.case_yaml = config::to_yaml(c);
-  i.step = step;
-  i.time = time;
-  i.dt = dt;
-  i.cycle = cycle;
-  i.phase = phase;
-  i.time_levels = time_levels;
-  i.ranks = parallel::world_size();
-  return i;
-}
-
-std::string block_list(const std::vector<std::string>& names, const std::vector<std::array<int, 3>>& dims) {
+std::string block_list(const std::vector<grid::Block>& blocks) {
   std::string s;
-  for (std::size_t n = 0; n < names.size(); ++n) {
-    if (n) s += "; ";
-    s += fmt::format("{} {} {} {}", names[n], dims[n][0], dims[n][1], dims[n][2]);
+  for (std::size_t n = 0; n < blocks.size(); ++n) {
+    const grid::Dims d = blocks[n].dims();
+    s += fmt::format("{}{} {} {} {}", n ? "; " : "", blocks[n].name(), d.ni, d.nj, d.nk);
   }
   return s;
 }
@@ -110,15 +94,15 @@ void check_restart(const io::SnapshotReader& r, const config::CaseConfig& c, con
     throw core::InputError(fmt::format("{}: the snapshot is of a '{}' case, this case is a '{}' case", where,
                                        s.case_type, c.case_.type));
   }
-  const bool steady = c.time.mode == "steady";
-  if (steady != (s.dt == 0.0) && c.case_.type == "flow") {
+  const bool steady = config::time_mode(c) == config::TimeMode::kSteady;
+  if (steady != (s.dt == 0.0) && config::case_type(c) == config::CaseType::kFlow) {
     throw core::InputError(fmt::format("{}: the snapshot comes from a {} run and this case is {} (time.mode)", where,
                                        s.dt == 0.0 ? "steady" : "unsteady", steady ? "steady" : "unsteady"));
   }
-  if (!steady && std::abs(s.dt - d.dt) > 1e-12 * std::max(std::abs(d.dt), 1e-300)) {
+  if (!steady && std::abs(s.dt - d.dt_case) > 1e-12 * std::max(std::abs(d.dt_case), 1e-300)) {
     throw core::InputError(fmt::format("{}: the snapshot's time step is {:.17g} and this case's is {:.17g}; a restart "
                                        "cannot change the time step (BDF2 uses two equal steps)",
-                                       where, s.dt, d.dt));
+                                       where, s.dt, d.dt_case));
   }
   const std::string stored = r.attribute("/", "blocks");
   if (stored != blocks) {

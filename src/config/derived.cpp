@@ -24,19 +24,19 @@ Derived derive(const CaseConfig& c) {
     d.mass_nd = f.mass / (rho * L * L * L);
     for (int i = 0; i < 3; ++i) d.inertia_nd[i] = f.inertia[i] / (rho * std::pow(L, 5));
     d.gravity_nd = f.gravity * L / (d.u_ref * d.u_ref);
-    d.dt = c.time.dt ? *c.time.dt : d.period / static_cast<double>(c.time.steps_per_cycle.value_or(1));
-    d.dt_nd = d.dt / d.t_ref;
+    d.dt_case = c.time.dt ? *c.time.dt : d.period / static_cast<double>(c.time.steps_per_cycle.value_or(1));
+    d.dt_flow = d.dt_case / d.t_ref;
     const double end_cycle = c.phases.empty() ? 0.0 : static_cast<double>(c.phases.back().until_cycle);
     const double span = end_cycle * d.period - c.time.start;
-    d.steps = c.time.steps ? *c.time.steps : static_cast<std::int64_t>(std::llround(std::max(0.0, span) / d.dt));
-    d.end_time = c.time.start + static_cast<double>(d.steps) * d.dt;
+    d.steps = c.time.steps ? *c.time.steps : static_cast<std::int64_t>(std::llround(std::max(0.0, span) / d.dt_case));
+    d.end_time = c.time.start + static_cast<double>(d.steps) * d.dt_case;
     d.cycles = d.end_time / d.period;
   } else if (c.time.mode == "unsteady" && c.time.dt) {
-    d.dt = *c.time.dt;
-    d.dt_nd = d.dt;
+    d.dt_case = *c.time.dt;
+    d.dt_flow = d.dt_case;
     d.steps = c.time.steps ? *c.time.steps
-                           : static_cast<std::int64_t>(std::llround((c.time.end.value_or(c.time.start) - c.time.start) / d.dt));
-    d.end_time = c.time.start + static_cast<double>(d.steps) * d.dt;
+                           : static_cast<std::int64_t>(std::llround((c.time.end.value_or(c.time.start) - c.time.start) / d.dt_case));
+    d.end_time = c.time.start + static_cast<double>(d.steps) * d.dt_case;
   }
   if (type == "flow" && c.fluid.reynolds) d.reynolds = *c.fluid.reynolds;
   if (c.grid) {
@@ -69,12 +69,12 @@ std::vector<std::string> describe(const CaseConfig& c, const Derived& d) {
     lines.push_back(fmt::format("non-dimensional inertia J/(rho*c_m^5) = [{:.6g}, {:.6g}, {:.6g}]", d.inertia_nd[0],
                                 d.inertia_nd[1], d.inertia_nd[2]));
     lines.push_back(fmt::format("non-dimensional gravity g*c_m/u_ref^2 = {:.6g}", d.gravity_nd));
-    lines.push_back(fmt::format("time step dt = {:.6g} s = {:.6g} t_ref = T/{:.6g}; {} steps to t/T = {:.6g}", d.dt,
-                                d.dt_nd, d.period / d.dt, d.steps, d.cycles));
+    lines.push_back(fmt::format("time step dt = {:.6g} s = {:.6g} t_ref = T/{:.6g}; {} steps to t/T = {:.6g}", d.dt_case,
+                                d.dt_flow, d.period / d.dt_case, d.steps, d.cycles));
   } else if (c.time.mode == "steady") {
     lines.push_back(fmt::format("steady: up to {} pseudo-time iterations", c.flow ? c.flow->steady_max_iterations : 0));
   } else {
-    lines.push_back(fmt::format("time step dt = {:.6g}{}; {} steps from t = {:.6g} to t = {:.6g}", d.dt,
+    lines.push_back(fmt::format("time step dt = {:.6g}{}; {} steps from t = {:.6g} to t = {:.6g}", d.dt_case,
                                 type == "flow" ? "" : " s", d.steps, c.time.start, d.end_time));
   }
   if (type == "flow") lines.push_back(fmt::format("Reynolds number Re = {:.6g}", d.reynolds));

@@ -181,4 +181,10 @@ std::string case_reference_markdown() {
   return out;
 }
 
+Override string_override(const std::string& path, const std::string& value, const std::string& text) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << value;
+  return {path, e.c_str(), text};
+}
+
 }  // namespace freeflight::config

@@ -21,6 +21,11 @@ void install_stop_handlers() {
 
 int stop_signal() { return g_signal; }
 
+void clear_stop_signal() {
+  g_signal = 0;
+  install_stop_handlers();
+}
+
 const char* signal_name(int s) {
   switch (s) {
     case SIGTERM:

@@ -19,9 +19,9 @@ constexpr int kStep[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 constexpr double kBlowUp = 1e8;
 
 /// MUSCL limiter applied to the two one-sided differences (1 = unlimited kappa scheme).
-double limited(const std::string& limiter, double a, double b) {
-  if (limiter == "minmod") return (a * b <= 0) ? 0.0 : (std::abs(a) < std::abs(b) ? a : b);
-  if (limiter == "van_albada") {
+double limited(Limiter limiter, double a, double b) {
+  if (limiter == Limiter::kMinmod) return (a * b <= 0) ? 0.0 : (std::abs(a) < std::abs(b) ? a : b);
+  if (limiter == Limiter::kVanAlbada) {
     constexpr double eps = 1e-12;
     return (a * b <= 0) ? 0.0 : (a * (b * b + eps) + b * (a * a + eps)) / (a * a + b * b + 2 * eps);
   }
@@ -66,21 +66,27 @@ void BlockSolver::mirror_axis_ghosts(std::vector<double>& a, double sign) const 
 }
 
 void BlockSolver::set_motion(const RigidMotion& m) {
-  m_moving = true;
+  if (!m_owns_block) {
+    throw std::logic_error("BlockSolver::set_motion on a shared block: move the block, then call update_geometry()");
+  }
+  m_shared->move(m);
+  update_geometry();
+}
+
+void BlockSolver::update_geometry() {
+  const RigidMotion& m = m_block.motion();
   const std::size_t N = m_block.size();
   const grid::Dims n = m_block.dims();
   const int g = m_block.ghosts();
-  for (std::size_t q = 0; q < N; ++q) {
-    const Vec3 x = m.R * Vec3(m_x0[0][q], m_x0[1][q], m_x0[2][q]) + m.p;
-    m_block.x()[q] = x.x(), m_block.y()[q] = x.y(), m_block.z()[q] = x.z();
-    const Vec3 r = x - m.p;
-    const Vec3 xt = m.v + m.w.cross(r), at = m.a + m.alpha.cross(r) + m.w.cross(m.w.cross(r));
-    for (int c = 0; c < 3; ++c) m_xt[c][q] = xt[c], m_at[c][q] = at[c];
-    for (int d = 0; d < 3; ++d) {
-      const Vec3 S = m.R * Vec3(m_S0[d][0][q], m_S0[d][1][q], m_S0[d][2][q]);
-      for (int c = 0; c < 3; ++c) m_S[d][c][q] = S[c];
-    }
+  // The block's area vectors where it is now, with the ghost band filled as at construction.
+  const std::array<const std::array<std::vector<double>, 3>*, 3> Sb = {
+      &m_block.metrics().s_xi, &m_block.metrics().s_eta, &m_block.metrics().s_zeta};
+  for (int d = 0; d < 3; ++d) {
+    m_S[d] = *Sb[d];
+    for (auto& a : m_S[d]) fill_ghost_band(a);
   }
+  for (int d = 0; d < 3; ++d)
+    for (auto& a : m_S[d]) mirror_axis_ghosts(a, kAxisSign[d]);
   // T_d ~ r x S_d in the conservative form, from the current coordinates relative to p.
   std::array<std::vector<double>, 3> r;
   std::vector<double> r2(N);
@@ -171,7 +177,13 @@ void BlockSolver::exchange_q() {
 
 BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& faces, const FlowParams& params,
                          Coupling coupling)
-    : m_block(block), m_faces(faces), m_p(params), m_coupling(std::move(coupling)) {
+    : BlockSolver(std::make_shared<grid::Block>(block), faces, params, std::move(coupling)) {
+  m_owns_block = true;
+}
+
+BlockSolver::BlockSolver(std::shared_ptr<grid::Block> block, const std::array<FaceBc, 6>& faces,
+                         const FlowParams& params, Coupling coupling)
+    : m_shared(std::move(block)), m_block(*m_shared), m_faces(faces), m_p(params), m_coupling(std::move(coupling)) {
   if (m_block.ghosts() < 2) throw core::InputError("the flow solver needs at least 2 ghost layers");
   const std::size_t N = m_block.size();
   for (auto* set : {&m_q, &m_qn, &m_qnm1, &m_res, &m_dq})
@@ -184,7 +196,7 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
     m_kt[d].assign(N, 0.0);  // fixed grids: x_t = 0
     m_periodic[d] = faces[2 * d].type == BcType::kPeriodic;
     if (m_periodic[d] != (faces[2 * d + 1].type == BcType::kPeriodic)) {
-      throw core::InputError(fmt::format("block '{}': a periodic face needs a periodic opposite face", block.name()));
+      throw core::InputError(fmt::format("block '{}': a periodic face needs a periodic opposite face", m_block.name()));
     }
   }
   // Metrics exist on the real points (two nested differences); the ghost band takes the values of
@@ -196,7 +208,7 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
     if (f / 2 != 1 || !m_periodic[0] || n.ni % 2 == 0) {
       throw core::InputError(fmt::format("block '{}': an axis face must be jmin or jmax of a block periodic in i with an "
                                          "odd number of points in i (the seam stored twice)",
-                                         block.name()));
+                                         m_block.name()));
     }
   }
   auto fill = [this](std::vector<double>& a) { fill_ghost_band(a); };
@@ -231,12 +243,6 @@ BlockSolver::BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& 
           }
         }
   }
-  for (int c = 0; c < 3; ++c) {
-    m_x0[c] = c == 0 ? m_block.x() : (c == 1 ? m_block.y() : m_block.z());
-    m_xt[c].assign(N, 0.0);
-    m_at[c].assign(N, 0.0);
-  }
-  m_S0 = m_S;
   m_iblank.assign(N, kField);
   const auto reference = m_coupling.decomposed ? m_coupling.pressure_reference : pressure_reference(n, faces);
   if (reference) m_pressure_reference = m_block.index((*reference)[0], (*reference)[1], (*reference)[2]);
@@ -315,6 +321,8 @@ double BlockSolver::kinetic_energy() const {
 }
 
 void BlockSolver::apply_bcs(double t) {
+  const auto& xt = m_block.velocity();
+  const auto& acc = m_block.acceleration();
   const grid::Dims n = m_block.dims();
   const int g = m_block.ghosts(), ext[3] = {n.ni, n.nj, n.nk};
   auto at = [&](int d, int layer, int a, int b) {  // point on plane `layer` along d, (a, b) along the others
@@ -378,7 +386,7 @@ void BlockSolver::apply_bcs(double t) {
         switch (bc.type) {
           case BcType::kWall: {
             // No slip on a wall moving with the block (plus the face's own velocity).
-            m_q[1][nb0] = vel.x() + m_xt[0][nb0], m_q[2][nb0] = vel.y() + m_xt[1][nb0], m_q[3][nb0] = vel.z() + m_xt[2][nb0];
+            m_q[1][nb0] = vel.x() + xt[0][nb0], m_q[2][nb0] = vel.y() + xt[1][nb0], m_q[3][nb0] = vel.z() + xt[2][nb0];
             if (m_p.wall_pressure == WallPressure::kExtrapolate) {
               // Linear extrapolation from the interior along the grid line (d2p/ds2 = 0): the pressure
               // gradient at the wall is whatever the interior momentum balance gives (acceleration and
@@ -388,11 +396,11 @@ void BlockSolver::apply_bcs(double t) {
             }
             // dp/ds = -a_wall . s along the grid line leaving the wall (0 on a fixed wall), second order.
             double G = 0.0, ds = 0.0;
-            if (m_moving && m_p.wall_pressure == WallPressure::kAcceleration) {
+            if (m_block.moving() && m_p.wall_pressure == WallPressure::kAcceleration) {
               const Vec3 s_vec(m_block.x()[nb1] - m_block.x()[nb0], m_block.y()[nb1] - m_block.y()[nb0],
                                m_block.z()[nb1] - m_block.z()[nb0]);
               ds = s_vec.norm();
-              if (ds > 0) G = -Vec3(m_at[0][nb0], m_at[1][nb0], m_at[2][nb0]).dot(s_vec / ds);
+              if (ds > 0) G = -Vec3(acc[0][nb0], acc[1][nb0], acc[2][nb0]).dot(s_vec / ds);
             }
             m_q[0][nb0] = (4.0 * m_q[0][nb1] - m_q[0][nb2] - 2.0 * ds * G) / 3.0;
             break;
@@ -445,7 +453,7 @@ void BlockSolver::compute_residual() {
   const grid::Dims n = m_block.dims();
   for (auto& r : m_res) std::fill(r.begin(), r.end(), 0.0);
   const double beta = m_p.beta, kappa = m_p.kappa;
-  const bool unlimited = m_p.limiter == "none";
+  const bool unlimited = m_p.limiter == Limiter::kNone;
   auto qat = [&](std::size_t p) { return State(m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]); };
   for (int d = 0; d < 3; ++d) {
     const int* s = kStep[d];
@@ -654,20 +662,6 @@ IterationStats BlockSolver::measured_iteration(int it, ResidualScale& scale) {
         m_block.name(), growth, when, s.max_divergence, s.worst[0] + 1, s.worst[1] + 1, s.worst[2] + 1));
   }
   return s;
-}
-
-IterationStats BlockSolver::solve_steady(int max_iterations, double tolerance, int every,
-                                         const std::function<bool(const IterationStats&)>& monitor) {
-  begin_steady();
-  IterationStats st;
-  ResidualScale first;
-  for (int it = 1; it <= max_iterations; ++it) {
-    st = measured_iteration(it, first);
-    st.converged = st.relative_residual < tolerance;
-    if (monitor && every > 0 && (it % every == 0 || st.converged) && !monitor(st)) break;
-    if (st.converged) break;
-  }
-  return st;
 }
 
 void BlockSolver::begin_step(double dt, double t_new) {

@@ -11,6 +11,7 @@ constexpr int kStep[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 Block::Block(std::string name, Dims dims, int ghosts) : m_name(std::move(name)), m_dims(dims), m_g(ghosts) {
   for (auto& a : m_x) a.assign(size(), 0.0);
   for (auto& a : m_xt) a.assign(size(), 0.0);
+  for (auto& a : m_at) a.assign(size(), 0.0);
 }
 
 void Block::fill_ghosts() {
@@ -146,11 +147,25 @@ Vec3 Block::area_vector(int dir, int i, int j, int k) const {
   return {s[0][n], s[1][n], s[2][n]};
 }
 
-void Block::set_rigid_velocity(const Vec3& v, const Vec3& w, const Vec3& c) {
-  for (std::size_t n = 0; n < size(); ++n) {
-    const Vec3 r(m_x[0][n] - c.x(), m_x[1][n] - c.y(), m_x[2][n] - c.z());
-    const Vec3 u = v + w.cross(r);
-    m_xt[0][n] = u.x(), m_xt[1][n] = u.y(), m_xt[2][n] = u.z();
+void Block::move(const RigidMotion& m) {
+  if (!m_moving) m_x0 = m_x, m_metrics0 = m_metrics, m_moving = true;
+  m_motion = m;
+  const std::size_t N = size();
+  std::array<std::array<std::vector<double>, 3>*, 3> S = {&m_metrics.s_xi, &m_metrics.s_eta, &m_metrics.s_zeta};
+  const std::array<const std::array<std::vector<double>, 3>*, 3> S0 = {&m_metrics0.s_xi, &m_metrics0.s_eta,
+                                                                       &m_metrics0.s_zeta};
+  const bool has_metrics = !m_metrics0.volume.empty();
+  for (std::size_t q = 0; q < N; ++q) {
+    const Vec3 x = m.R * Vec3(m_x0[0][q], m_x0[1][q], m_x0[2][q]) + m.p;
+    m_x[0][q] = x.x(), m_x[1][q] = x.y(), m_x[2][q] = x.z();
+    const Vec3 r = x - m.p;
+    const Vec3 xt = m.v + m.w.cross(r), at = m.a + m.alpha.cross(r) + m.w.cross(m.w.cross(r));
+    for (int c = 0; c < 3; ++c) m_xt[c][q] = xt[c], m_at[c][q] = at[c];
+    if (!has_metrics) continue;
+    for (int d = 0; d < 3; ++d) {
+      const Vec3 s = m.R * Vec3((*S0[d])[0][q], (*S0[d])[1][q], (*S0[d])[2][q]);
+      for (int c = 0; c < 3; ++c) (*S[d])[c][q] = s[c];
+    }
   }
 }
 

@@ -122,4 +122,12 @@ void max_all(double* values, int count) {
   if (world_size() > 1) MPI_Allreduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
 }
 
+PartExchange part_exchange(std::shared_ptr<const Halo> halo) {
+  PartExchange e;
+  e.exchange = [h = std::move(halo)](const std::vector<std::vector<double>*>& a) { h->exchange(a); };
+  e.sum = sum_all;
+  e.max = max_all;
+  return e;
+}
+
 }  // namespace freeflight::parallel

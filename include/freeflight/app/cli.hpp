@@ -7,9 +7,12 @@
 
 namespace freeflight::app {
 
+/// The subcommands: solve the case, export the wing kinematics, write the grid.
+enum class Command { kRun, kKinematics, kGrid };
+
 /// What the user asked for on the command line.
 struct CliOptions {
-  std::string command = "run";    ///< "run" (solve the case), "kinematics" (export the wing kinematics), "grid"
+  Command command = Command::kRun;
   std::string case_file;          ///< the case YAML (positional)
   bool dry_run = false;           ///< parse, validate, print derived quantities, write the resolved case, exit
   std::vector<std::string> sets;  ///< --set key.path=value, in order

@@ -6,6 +6,7 @@
 #include "freeflight/config/derived.hpp"
 #include "freeflight/dynamics/rigid_body.hpp"
 #include "freeflight/kinematics/pose.hpp"
+#include "freeflight/kinematics/rigid_motion.hpp"
 
 namespace freeflight::app {
 
@@ -23,6 +24,13 @@ kinematics::FlierPose make_flier_pose(const config::CaseConfig& c, const config:
 
 /// The wing length unit L_w (m) that scales the planform so that its tip lies at flier.wing_length.
 double planform_unit(const config::CaseConfig& c);
+
+/// The flier's CM frame of dynamics.initial (position and attitude, at rest): where the grid places
+/// the body and wing blocks at the start.
+kinematics::FrameMotion initial_cm_frame(const config::CaseConfig& c);
+
+/// A block's prescribed motion (grid.blocks[].motion).
+kinematics::PrescribedMotion make_prescribed_motion(const config::BlockMotion& m);
 
 /// 2 m_w / M: the wing mass fraction of the body oscillation (0 when it is off).
 double wing_mass_fraction(const config::CaseConfig& c);

@@ -10,6 +10,7 @@
 
 #include "freeflight/config/case_config.hpp"
 #include "freeflight/config/derived.hpp"
+#include "freeflight/grid/block.hpp"
 #include "freeflight/io/snapshot.hpp"
 
 namespace freeflight::app {
@@ -22,18 +23,15 @@ class SnapshotSeries {
   /// After a snapshot is committed (every rank calls, rank 0 writes): its XDMF, the index, the series,
   /// and the removal of the oldest beyond `keep`.
   void add(std::int64_t step, double time, const std::vector<io::XdmfBlock>& blocks);
+  const std::string& out_dir() const { return m_out; }
 
  private:
   std::string m_dir, m_out;
   std::int64_t m_keep;
 };
 
-/// The header of a snapshot written by this run.
-io::SnapshotInfo snapshot_info(const config::CaseConfig& c, std::int64_t step, double time, double dt, double cycle,
-                               const std::string& phase, int time_levels);
-
-/// "NAME ni nj nk; ..." of the grid: what a restart must find unchanged.
-std::string block_list(const std::vector<std::string>& names, const std::vector<std::array<int, 3>>& dims);
+/// "NAME ni nj nk; ..." of the grid (whole blocks): what a restart must find unchanged.
+std::string block_list(const std::vector<grid::Block>& blocks);
 
 /// The checks every restart makes (exit 2 with a message when the case cannot continue the snapshot):
 /// the same case type, time mode and time step, the same block list, and a run end after the snapshot.

@@ -24,8 +24,8 @@ struct Derived {
   double inertia_nd[3] = {0, 0, 0};  ///< J / (rho c_m^5)
   double gravity_nd = 0.0;         ///< g c_m / u_ref^2
   // Time stepping.
-  double dt = 0.0;                 ///< physical step (s; non-dimensional for flow cases)
-  double dt_nd = 0.0;              ///< dt / t_ref (flier), dt otherwise
+  double dt_case = 0.0;            ///< time step in the case's time unit: s (flier, rigid_body), t_ref (flow)
+  double dt_flow = 0.0;            ///< time step of the flow solver, in t_ref (flier: dt_case / t_ref)
   std::int64_t steps = 0;          ///< steps this run will take (0 for steady cases)
   double end_time = 0.0;           ///< physical time at the end of the run
   double cycles = 0.0;             ///< wingbeat cycles at the end of the run (flier)

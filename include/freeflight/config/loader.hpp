@@ -19,6 +19,9 @@ struct Override {
 /// Splits "key.path=value"; throws core::InputError naming the argument when malformed.
 Override parse_override(const std::string& argument);
 
+/// An override that sets `path` to the text `value` as a YAML string (quoted: any characters).
+Override string_override(const std::string& path, const std::string& value, const std::string& text);
+
 /// A case file's text and the name used in messages.
 struct CaseSource {
   std::string name;  ///< file path as given

@@ -9,6 +9,8 @@ namespace freeflight::core {
 void install_stop_handlers();
 /// The signal received since install_stop_handlers(), or 0.
 int stop_signal();
+/// Forgets a received signal and installs the handlers again (tests that signal more than once).
+void clear_stop_signal();
 /// "SIGTERM", "SIGUSR1" or "signal N".
 const char* signal_name(int signal);
 

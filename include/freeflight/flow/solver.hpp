@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,9 @@ struct FaceBc {
   double angular_frequency = 0.0; ///< > 0: velocity * cos(omega t)
 };
 
+/// The MUSCL slope limiter (kNone: the unlimited kappa scheme).
+enum class Limiter { kNone, kMinmod, kVanAlbada };
+
 /// The wall pressure condition: linear extrapolation from the interior along the grid line leaving the
 /// wall (d2p/ds2 = 0; the default), dp/ds = -a_wall . s (the paper's), or dp/ds = 0.
 enum class WallPressure { kExtrapolate, kAcceleration, kZeroGradient };
@@ -46,7 +50,7 @@ struct FlowParams {
   double cfl = 50.0;
   double nu = 0.01;  ///< 1 / Re
   double kappa = 1.0 / 3.0;
-  std::string limiter = "none";  ///< none, minmod, van_albada
+  Limiter limiter = Limiter::kNone;
   int max_subiterations = 50;
   double residual_drop = 1e-3;
   double divergence_tolerance = 1e-4;
@@ -56,12 +60,9 @@ struct FlowParams {
 /// Point classes of the overset method (design.md): solved, blanked out, or set from a donor.
 enum Iblank : std::int8_t { kHole = 0, kField = 1, kFringe = -1 };
 
-/// A rigid motion of a block at one instant, relative to its position at construction:
-/// x = R x0 + p; grid velocity v + w x (x - p); acceleration a + alpha x r + w x (w x r).
-struct RigidMotion {
-  core::Mat3 R = core::Mat3::Identity();
-  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), w = Vec3::Zero(), a = Vec3::Zero(), alpha = Vec3::Zero();
-};
+/// A rigid placement of a block (grid::Block::move): x = R x0 + p; grid velocity v + w x (x - p);
+/// acceleration a + alpha x r + w x (w x r).
+using RigidMotion = grid::RigidMotion;
 
 /// How a block that is one rank's part of a decomposed block talks to the others (set by the caller,
 /// which owns the MPI side; the flow module stays free of MPI). Default: a whole block on one rank.
@@ -99,7 +100,12 @@ struct ResidualScale {
 /// Solver state on one block.
 class BlockSolver {
  public:
-  /// Throws core::InputError for a face type this version cannot treat.
+  /// A solver on a block owned by the caller (the run's geometry), which moves it (grid::Block::move)
+  /// and then calls update_geometry(); the block must outlive the solver. Throws core::InputError for
+  /// a face type this version cannot treat.
+  BlockSolver(std::shared_ptr<grid::Block> block, const std::array<FaceBc, 6>& faces, const FlowParams& params,
+              Coupling coupling = {});
+  /// A solver on its own copy of `block` (a stand-alone block: set_motion moves it).
   BlockSolver(const grid::Block& block, const std::array<FaceBc, 6>& faces, const FlowParams& params,
               Coupling coupling = {});
 
@@ -115,22 +121,19 @@ class BlockSolver {
   /// then applies the boundary conditions.
   void set_state(const std::function<State(const Vec3&)>& f, double t);
 
-  /// Moves the block rigidly (coordinates, metrics, grid terms, wall velocities and accelerations) to
-  /// the pose of the next time level; call before step(). The grid terms are built so that the
-  /// discrete geometric conservation law holds exactly: k_t = -v.S - w.T with
-  /// T_d = 1/2 [delta_d2(r^2 delta_d1 x) - delta_d1(r^2 delta_d2 x)] ~ r x S_d, r = x - p, whose
-  /// divergence cancels term by term like the Thomas-Lombard metrics. In a decomposed block the halo
-  /// ghosts' grid terms come from the neighbours (collective: every part calls it).
+  /// Takes the block's placement (after grid::Block::move) into the solver: the turned area vectors
+  /// and the grid terms of the motion, built so that the discrete geometric conservation law holds
+  /// exactly: k_t = -v.S - w.T with T_d = 1/2 [delta_d2(r^2 delta_d1 x) - delta_d1(r^2 delta_d2 x)]
+  /// ~ r x S_d, r = x - p, whose divergence cancels term by term like the Thomas-Lombard metrics. In a
+  /// decomposed block the halo ghosts' grid terms come from the neighbours (collective: every part
+  /// calls it). Call before step().
+  void update_geometry();
+  /// A stand-alone solver's block moved to `m` and update_geometry() (throws std::logic_error for a
+  /// block the caller owns: move that block instead).
   void set_motion(const RigidMotion& m);
 
   /// Kinetic energy 1/2 sum |u|^2 V over the solved field points (each periodic seam point once).
   double kinetic_energy() const;
-
-  /// Pseudo-time iterations on the steady equations until the residual L2 has fallen by `tolerance`
-  /// relative to the first iteration, or `max_iterations`. Calls `monitor` every `every` iterations.
-  /// `monitor` returns false to stop early (a stop signal); it must answer alike on every rank.
-  IterationStats solve_steady(int max_iterations, double tolerance, int every = 0,
-                              const std::function<bool(const IterationStats&)>& monitor = {});
 
   /// One physical step to t_new = t + dt: sub-iterations until the residual has dropped by
   /// residual_drop and max |div u| < divergence_tolerance, or max_subiterations.
@@ -193,7 +196,9 @@ class BlockSolver {
   void lusgs();
   bool active(int i, int j, int k) const { return m_active[m_block.index(i, j, k)] != 0; }
 
-  grid::Block m_block;
+  std::shared_ptr<grid::Block> m_shared;
+  const grid::Block& m_block;  ///< *m_shared: read only here (its owner moves it)
+  bool m_owns_block = false;
   std::array<FaceBc, 6> m_faces;
   FlowParams m_p;
   std::array<std::vector<double>, 4> m_q, m_qn, m_qnm1, m_res, m_dq;
@@ -207,10 +212,6 @@ class BlockSolver {
   double m_t = 0.0, m_dt = 0.0;
   int m_levels = 0;  ///< previous time levels available (BDF1 with one, BDF2 with two)
   Coupling m_coupling;
-  std::array<std::vector<double>, 3> m_x0;                  ///< coordinates at construction
-  std::array<std::array<std::vector<double>, 3>, 3> m_S0;   ///< area vectors at construction
-  std::array<std::vector<double>, 3> m_xt, m_at;            ///< grid velocity and acceleration
-  bool m_moving = false;
   void fill_ghost_band(std::vector<double>& a) const;
   void mirror_axis_ghosts(std::vector<double>& a, double sign) const;  ///< axis ghosts = sign * source
   void update_face_area_vectors();  ///< m_face_S from the node area vectors

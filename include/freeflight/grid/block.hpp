@@ -8,12 +8,17 @@
 #include <string>
 #include <vector>
 
+#include "freeflight/core/frame_motion.hpp"
 #include "freeflight/core/rotation.hpp"
 
 namespace freeflight::grid {
 
 using core::Mat3;
 using core::Vec3;
+
+/// A rigid placement of a block relative to its reference position (core::FrameMotion): a point at x0
+/// there is at x = R x0 + p, moving with v + w x (x - p), accelerating with a + alpha x r + w x (w x r).
+using RigidMotion = core::FrameMotion;
 
 /// Point counts of a block in i, j, k (real points, without ghosts).
 struct Dims {
@@ -89,17 +94,30 @@ class Block {
   /// 1/J at a point.
   double volume(int i, int j, int k) const { return m_metrics.volume[index(i, j, k)]; }
 
-  /// Grid-point velocity of a rigid motion: x_t = v + w x (x - c) at every point (current coordinates).
-  void set_rigid_velocity(const Vec3& v, const Vec3& w, const Vec3& c);
+  /// Places the block rigidly relative to its reference position: every point (ghosts included) at
+  /// R x0 + p, the area vectors turned with it (R S0, the volumes unchanged), and the grid velocity and
+  /// acceleration of the motion at every point. The reference position is where the block is at its
+  /// first move (its metrics computed by then); later moves are relative to it, not to the last one.
+  void move(const RigidMotion& m);
+  /// Whether move() was called, and the last placement (identity before).
+  bool moving() const { return m_moving; }
+  const RigidMotion& motion() const { return m_motion; }
+  /// Grid-point velocity x_t and acceleration of the last move (zero for a block that never moved).
   const std::array<std::vector<double>, 3>& velocity() const { return m_xt; }
+  const std::array<std::vector<double>, 3>& acceleration() const { return m_at; }
 
  private:
   std::string m_name;
   Dims m_dims;
   int m_g = 0;
-  std::array<std::vector<double>, 3> m_x, m_xt;
+  std::array<std::vector<double>, 3> m_x, m_xt, m_at;
   std::array<bool, 3> m_periodic{false, false, false};
   Metrics m_metrics;
+  // The reference position (set at the first move) and the last placement.
+  bool m_moving = false;
+  RigidMotion m_motion;
+  std::array<std::vector<double>, 3> m_x0;
+  Metrics m_metrics0;
 };
 
 /// The part of `global` with real points begin..end-1 (and its ghost layers), coordinates and metrics

@@ -3,6 +3,7 @@
 // Frames and angle conventions: docs/frames.md.
 #pragma once
 
+#include "freeflight/core/frame_motion.hpp"
 #include "freeflight/core/rotation.hpp"
 #include "freeflight/kinematics/wing_kinematics.hpp"
 
@@ -11,14 +12,8 @@ namespace freeflight::kinematics {
 using core::Mat3;
 using core::Vec3;
 
-/// A frame C moving relative to a parent frame P, everything in P's components: R maps C -> P, p is
-/// C's origin, v and a its velocity and acceleration, w and alpha C's angular velocity and acceleration
-/// relative to P.
-struct FrameMotion {
-  Mat3 R = Mat3::Identity();
-  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), a = Vec3::Zero();
-  Vec3 w = Vec3::Zero(), alpha = Vec3::Zero();
-};
+/// A frame moving relative to its parent (core/frame_motion.hpp).
+using core::FrameMotion;
 
 /// The motion of frame C relative to the ground G, given P relative to G and C relative to P.
 FrameMotion compose(const FrameMotion& P_in_G, const FrameMotion& C_in_P);

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <array>
+#include <functional>
+#include <memory>
 #include <vector>
 
 namespace freeflight::parallel {
@@ -33,6 +35,16 @@ class Halo {
   std::array<int, 3> m_n;
   int m_g;
 };
+
+/// What one part of a decomposed block needs from the others, as plain functions (the flow solver's
+/// Coupling takes them as they are): ghost-layer exchange of block arrays, in-place sums and maxima.
+struct PartExchange {
+  std::function<void(const std::vector<std::vector<double>*>&)> exchange;
+  std::function<void(double*, int)> sum, max;
+};
+
+/// The exchange of this rank's part (the halo is kept alive by the functions).
+PartExchange part_exchange(std::shared_ptr<const Halo> halo);
 
 /// Sums and maxima over all ranks, in place.
 void sum_all(double* values, int count);

@@ -38,7 +38,7 @@ TEST(Derived, NonDimensionalMassPropertiesAndTime) {
   EXPECT_NEAR(d.inertia_nd[1], 1.12e-12 / (rho * std::pow(L, 5)), 1e-9);
   EXPECT_NEAR(d.gravity_nd, 9.80665 * L / (u * u), 1e-15);
   EXPECT_NEAR(d.period, 1.0 / 218.0, 1e-15);
-  EXPECT_NEAR(d.dt, d.period / 400.0, 1e-18);
+  EXPECT_NEAR(d.dt_case, d.period / 400.0, 1e-18);
   EXPECT_EQ(d.steps, 2000);  // 5 cycles at 400 steps per cycle
   EXPECT_NEAR(d.cycles, 5.0, 1e-12);
 }

@@ -168,6 +168,41 @@ TEST(RigidBody, ConstantForceAndTorqueActAsPrescribed) {
   EXPECT_NEAR(core::attitude_from_matrix(core::rotation_matrix(s.e)).yaw, 0.25 * T * T, 1e-12);
 }
 
+// Away from identity: a yawed, pitched and rolled body with a full (non-diagonal) inertia, spinning,
+// under a force given in global axes and a torque in body axes. Independent checks: the CM moves as
+// x0 + v0 t + (F/M + g) t^2 / 2 whatever the attitude (RK4 is exact for it), and Euler's law in the
+// inertial frame, dH_G/dt = R N_B with H_G = R J w_B, from central differences of the integrated
+// motion. Mixing up the frames of F or N (or the sign of the gyroscopic term) fails both by far.
+TEST(RigidBody, ForceInGlobalAndTorqueInBodyAxesAtAGeneralAttitude) {
+  Mat3 J;
+  J << 2.0, 0.3, -0.2, 0.3, 3.0, 0.4, -0.2, 0.4, 4.0;
+  const double M = 1.7;
+  const Vec3 g(0.0, 0.0, -9.81);
+  const RigidBody body(M, J, g);
+  RigidState s0;
+  s0.x_G = Vec3(0.1, -0.2, 0.3);
+  s0.v_G = Vec3(0.5, 0.1, -0.2);
+  s0.e = core::quaternion_from_matrix(core::matrix_from_attitude({0.7, 0.5, -0.3}));
+  s0.w_B = Vec3(0.4, -1.1, 0.6);
+  const Wrench w{Vec3(1.0, -2.0, 3.0), Vec3(0.3, 0.5, -0.7)};
+  const double h = 1e-3;
+  // Translation: exact, independent of the attitude.
+  RigidState s = s0;
+  for (int i = 1; i <= 50; ++i) {
+    s = body.advance(s, h, 2, w, w);
+    const double t = i * h;
+    ASSERT_LT((s.x_G - (s0.x_G + s0.v_G * t + 0.5 * (w.F_G / M + g) * t * t)).norm(), 1e-14) << i;
+  }
+  // Rotation: dH_G/dt = R N_B at the middle of two steps.
+  auto H = [&](const RigidState& q) { return Vec3(core::rotation_matrix(q.e) * (J * q.w_B)); };
+  const RigidState before = body.advance(s0, -h, 4, w, w), after = body.advance(s0, h, 4, w, w);
+  const Vec3 dH = (H(after) - H(before)) / (2 * h);
+  const Vec3 expected = core::rotation_matrix(s0.e) * w.N_B;
+  EXPECT_LT((dH - expected).norm(), 1e-5 * expected.norm()) << dH.transpose() << " vs " << expected.transpose();
+  // The torque taken as global (or the force as body axes) would be far off.
+  EXPECT_GT((w.N_B - expected).norm(), 0.1 * expected.norm());
+}
+
 TEST(RigidBody, SubCyclingIsConsistent) {
   const RigidBody body(1.0, Vec3(1.0, 2.0, 3.0).asDiagonal(), Vec3(0, 0, -1));
   const Wrench w{Vec3(0.1, 0.2, 1.5), Vec3(0.05, -0.02, 0.01)};

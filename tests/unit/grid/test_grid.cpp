@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <filesystem>
+
+#include <Eigen/Geometry>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -230,13 +232,27 @@ TEST(Plot3d, RoundTripIsExactAndBadFilesAreRefused) {
 
 TEST(Block, RigidGridVelocityAndContiguousLayout) {
   Block b = make_sphere("s", {9, 7, 5}, 2, 0.5, 2.0, 0.1);
-  const Vec3 v(0.1, -0.2, 0.3), w(0.0, 0.0, 2.0), c(1.0, 0.0, 0.0);
-  b.set_rigid_velocity(v, w, c);
+  b.compute_metrics();
+  const Block ref = b;
+  // A placement turned by 0.7 rad about z and shifted: points at R x0 + p, velocity v + w x (x - p),
+  // area vectors R S0, volumes unchanged; moves are relative to the first position, not the last.
+  const Vec3 v(0.1, -0.2, 0.3), w(0.0, 0.0, 2.0), shift(1.0, 0.5, -0.25);
+  RigidMotion m;
+  m.R = Eigen::AngleAxisd(0.7, Vec3::UnitZ()).toRotationMatrix();
+  m.p = shift, m.v = v, m.w = w, m.a = Vec3(0.0, 1.0, 0.0);
+  b.move(m);
+  b.move(m);
+  EXPECT_TRUE(b.moving());
   for (int k = 0; k < 5; ++k) {
     const Vec3 p = b.point(3, 2, k);
     const std::size_t n = b.index(3, 2, k);
+    EXPECT_LT((p - (m.R * ref.point(3, 2, k) + shift)).norm(), 1e-14);
     const Vec3 u(b.velocity()[0][n], b.velocity()[1][n], b.velocity()[2][n]);
-    EXPECT_LT((u - (v + w.cross(p - c))).norm(), 1e-15);
+    EXPECT_LT((u - (v + w.cross(p - shift))).norm(), 1e-14);
+    const Vec3 acc(b.acceleration()[0][n], b.acceleration()[1][n], b.acceleration()[2][n]);
+    EXPECT_LT((acc - (m.a + w.cross(w.cross(p - shift)))).norm(), 1e-13);
+    for (int d = 0; d < 3; ++d) EXPECT_LT((b.area_vector(d, 3, 2, k) - m.R * ref.area_vector(d, 3, 2, k)).norm(), 1e-14);
+    EXPECT_EQ(b.volume(3, 2, k), ref.volume(3, 2, k));
   }
   // One contiguous array per quantity, i fastest.
   EXPECT_EQ(b.index(1, 0, 0) - b.index(0, 0, 0), 1u);

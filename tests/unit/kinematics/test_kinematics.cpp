@@ -17,6 +17,7 @@ using core::Mat3;
 using core::Vec3;
 
 namespace {
+constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kT = 1.0 / 218.0;  // the paper's wingbeat period, s
 
@@ -267,19 +268,87 @@ TEST(Pose, BodyOscillationKeepsTheFlierCentreOfMassFixed) {
   }
 }
 
+// The blend itself, sampled densely across its window: s(u) = (Phi(t_k + u w) - Phi_old) / (Phi_new - Phi_old)
+// is 0 before the window and 1 after it, strictly increasing inside, s(1/2) = 1/2, s(1 - u) = 1 - s(u),
+// and its analytic rate matches finite differences; a change of all three parameters at a cycle
+// boundary keeps the wing angles and their rates continuous.
+TEST(Schedule, TheTanhBlendIsAMonotoneSymmetricStep) {
+  const double T = 0.005, w = 0.3 * T, A0 = 140 * kDeg, A1 = 160 * kDeg;
+  const Schedule sch({{1, 1, A0, 10 * kDeg, 30 * kDeg}, {2, 3, A1, 15 * kDeg, 40 * kDeg}}, T, w);
+  auto s_of = [&](double u) { return (sch.at(T + u * w).amplitude.value - A0) / (A1 - A0); };
+  EXPECT_EQ(s_of(-1e-3), 0.0);
+  EXPECT_EQ(s_of(0.0), 0.0);
+  EXPECT_NEAR(s_of(1.0), 1.0, 1e-15);
+  EXPECT_NEAR(s_of(1.3), 1.0, 1e-15);
+  EXPECT_NEAR(s_of(0.5), 0.5, 1e-15);
+  double last = 0.0;
+  constexpr int n = 2000;
+  for (int i = 1; i < n; ++i) {
+    const double u = static_cast<double>(i) / n, su = s_of(u);
+    // Strictly increasing wherever it differs from 0 and 1 in double precision (near the window's
+    // ends the step is 0 or 1 to the round-off of the amplitude).
+    if (su > 1e-12 && su < 1.0 - 1e-12) {
+      EXPECT_GT(su, last) << u;
+    } else {
+      EXPECT_GE(su, last) << u;
+    }
+    EXPECT_NEAR(su + s_of(1.0 - u), 1.0, 1e-14) << u;
+    last = su;
+    if (i % 50 == 0) {
+      const double t = T + u * w, h = 1e-7 * T;
+      const double fd = (sch.at(t + h).amplitude.value - sch.at(t - h).amplitude.value) / (2 * h);
+      EXPECT_NEAR(sch.at(t).amplitude.d1, fd, 1e-6 * std::abs(A1 - A0) / w) << u;
+    }
+  }
+  // The wing angles across the boundary: continuous in value and rate (a jump would not shrink with
+  // the gap), and the positional rate there is the old cycle's.
+  const WingKinematics kin(maeda(), sch, T, 0.0);
+  for (double eps : {1e-6 * T, 1e-8 * T}) {
+    const WingAngles a = kin.at(T - eps), b = kin.at(T + eps);
+    for (auto [x, y] : {std::pair{a.positional, b.positional}, {a.elevation, b.elevation}, {a.aspa, b.aspa}}) {
+      EXPECT_LT(std::abs(x.value - y.value), 1e3 * eps / T) << eps;
+      EXPECT_LT(std::abs(x.d1 - y.d1) * T, 1e4 * eps / T) << eps;
+    }
+  }
+}
+
 TEST(Geometry, MaedaPlanformAreaTipAndCentroid) {
   const MaedaPlanform p;
   EXPECT_NEAR(p.area(), 0.3245, 0.0005);  // method.md D.2
   EXPECT_NEAR(p.tip(), 0.999, 0.0005);
   const auto c = p.centroid();
-  EXPECT_GT(c[1], 0.4);  // the centroid lies mid-span ...
-  EXPECT_LT(c[1], 0.6);
-  EXPECT_LT(std::abs(c[0]), 0.1);  // ... near the feathering axis
+  // docs/frames.md: the wing CM at (-0.046, 0.550) L_w.
+  EXPECT_NEAR(c[0], -0.046, 0.0005);
+  EXPECT_NEAR(c[1], 0.550, 0.0005);
+  // An independent evaluation: the outline as a polygon of 4000 points, area and centroid by the
+  // shoelace formulas (second order in the spacing), against the polar integrals of the class.
+  double A = 0.0, cx = 0.0, cy = 0.0;
+  constexpr int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const auto a = p.point(-kPi + 2.0 * kPi * i / n), b = p.point(-kPi + 2.0 * kPi * (i + 1) / n);
+    const double cross = a[0] * b[1] - b[0] * a[1];
+    A += 0.5 * cross;
+    cx += (a[0] + b[0]) * cross / 6.0;
+    cy += (a[1] + b[1]) * cross / 6.0;
+  }
+  EXPECT_NEAR(std::abs(A), p.area(), 1e-6);
+  EXPECT_NEAR(cx / A, c[0], 1e-6);
+  EXPECT_NEAR(cy / A, c[1], 1e-6);
 }
 
 TEST(Geometry, MaedaBodyVolumeIsThatOfAFlyBody) {
-  // A body ~1.14 L_w long and ~0.4 L_w thick: an ellipsoid of those sizes has about 0.1 L_w^3.
+  // docs/frames.md: 0.0710 L_w^3. Independently: the trunk's sections (method.md D.3: circular, radius
+  // R0(s), along an arc of radius 0.9464435 from 112 to 53 degrees) by Simpson's rule, plus the head
+  // ellipsoid of semi-axes 0.0925, 0.135, 0.135.
   const double v = maeda_body_volume();
-  EXPECT_GT(v, 0.04);
-  EXPECT_LT(v, 0.2);
+  EXPECT_NEAR(v, 0.0710, 0.00005);
+  const double arc = 0.9464435 * (112.0 - 53.0) * kPi / 180.0;
+  constexpr int n = 4000;  // even
+  double trunk = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double r = maeda_trunk_radius(static_cast<double>(i) / n);
+    trunk += (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0)) * kPi * r * r;
+  }
+  trunk *= arc / (3.0 * n);
+  EXPECT_NEAR(v, trunk + 4.0 / 3.0 * kPi * 0.0925 * 0.135 * 0.135, 1e-6);
 }

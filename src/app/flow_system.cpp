@@ -1,0 +1,341 @@
+#include "freeflight/app/flow_system.hpp"
+#include "freeflight/app/snapshots.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "freeflight/core/error.hpp"
+#include "freeflight/core/logger.hpp"
+#include "freeflight/grid/locate.hpp"
+#include "freeflight/parallel/environment.hpp"
+
+namespace freeflight::app {
+namespace {
+
+constexpr const char* kFaceNames[6] = {"imin", "imax", "jmin", "jmax", "kmin", "kmax"};
+
+std::array<const config::BoundaryConfig*, 6> faces_of(const config::BlockConfig& b) {
+  const auto& bs = b.boundaries;
+  return {&bs.imin, &bs.imax, &bs.jmin, &bs.jmax, &bs.kmin, &bs.kmax};
+}
+
+overset::Face face_role(config::BoundaryType t) {
+  switch (t) {
+    case config::BoundaryType::kWall: return overset::Face::kWall;
+    case config::BoundaryType::kOverset: return overset::Face::kOverset;
+    case config::BoundaryType::kAxis: return overset::Face::kAxis;
+    default: return overset::Face::kOther;
+  }
+}
+
+
+}  // namespace
+
+flow::FaceBc face_bc(const config::BoundaryConfig& b, const std::string& where) {
+  flow::FaceBc f;
+  switch (config::boundary_type(b)) {
+    case config::BoundaryType::kWall: f.type = flow::BcType::kWall; break;
+    case config::BoundaryType::kFarfield: f.type = flow::BcType::kFarfield; break;
+    case config::BoundaryType::kInlet: f.type = flow::BcType::kInlet; break;
+    case config::BoundaryType::kOutlet: f.type = flow::BcType::kOutlet; break;
+    case config::BoundaryType::kSlip:
+    case config::BoundaryType::kSymmetry: f.type = flow::BcType::kSlip; break;
+    case config::BoundaryType::kPeriodic: f.type = flow::BcType::kPeriodic; break;
+    case config::BoundaryType::kOverset: f.type = flow::BcType::kOverset; break;
+    case config::BoundaryType::kAxis: f.type = flow::BcType::kAxis; break;
+    default:
+      throw core::InputError(
+          fmt::format("{}: boundary type '{}' is not implemented yet in the flow solver", where, b.type));
+  }
+  f.velocity = flow::Vec3(b.velocity[0], b.velocity[1], b.velocity[2]);
+  f.pressure = b.pressure;
+  f.angular_frequency = b.angular_frequency;
+  return f;
+}
+
+flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds) {
+  flow::FlowParams p;
+  p.beta = fc.beta;
+  p.cfl = fc.cfl_tau;
+  p.nu = 1.0 / reynolds;
+  p.kappa = fc.muscl_kappa;
+  switch (config::limiter(fc)) {
+    case config::Limiter::kMinmod: p.limiter = flow::Limiter::kMinmod; break;
+    case config::Limiter::kVanAlbada: p.limiter = flow::Limiter::kVanAlbada; break;
+    default: p.limiter = flow::Limiter::kNone;
+  }
+  p.max_subiterations = static_cast<int>(fc.max_subiterations);
+  p.residual_drop = fc.residual_drop;
+  p.divergence_tolerance = fc.divergence_tolerance;
+  switch (config::wall_pressure(fc)) {
+    case config::WallPressure::kAcceleration: p.wall_pressure = flow::WallPressure::kAcceleration; break;
+    case config::WallPressure::kZeroGradient: p.wall_pressure = flow::WallPressure::kZeroGradient; break;
+    default: p.wall_pressure = flow::WallPressure::kExtrapolate;
+  }
+  return p;
+}
+
+FlowSystem::FlowSystem(const config::CaseConfig& c, const std::vector<grid::Block>& blocks, const flow::FlowParams& p)
+    : m_p(p), m_overset(blocks.size() > 1), m_block_list(app::block_list(blocks)) {
+  const std::size_t nb = blocks.size();
+  std::vector<std::array<flow::FaceBc, 6>> fbc(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto f = faces_of(c.grid->blocks[b]);
+    std::array<overset::Face, 6> roles{};
+    for (int m = 0; m < 6; ++m) {
+      const std::string where = fmt::format("grid.blocks[{}].boundaries.{}", b, kFaceNames[m]);
+      fbc[b][m] = face_bc(*f[m], where);
+      roles[m] = face_role(config::boundary_type(*f[m]));
+      if (!m_overset && fbc[b][m].type == flow::BcType::kOverset) {
+        throw core::InputError(fmt::format("{}: an overset face needs another block to take its values from", where));
+      }
+    }
+    m_roles.push_back(roles);
+    const bool solid = overset::encloses_solid({&blocks[b], roles});
+    if (solid) m_solids.push_back(b);
+    int wall = -1;
+    for (int m = 0; m < 6 && solid; ++m)
+      if (roles[m] == overset::Face::kWall) wall = wall < 0 ? m : wall;
+    m_wall_face.push_back(wall);
+  }
+  if (!m_overset) {
+    decompose(c, blocks[0], fbc[0]);
+    return;
+  }
+  if (parallel::world_size() > 1) {
+    throw core::InputError(fmt::format("this case has {} overset blocks: overset runs work on one rank so far (the "
+                                       "parallel fringe exchange is not built yet); run it without mpirun or with -n 1",
+                                       nb));
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    flow::Coupling coupling;
+    coupling.fringe = [this, b](flow::BlockSolver& self) { fill_fringe(b, self); };
+    m_blocks.push_back(std::make_shared<grid::Block>(blocks[b]));
+    m_solvers.push_back(std::make_unique<flow::BlockSolver>(m_blocks.back(), fbc[b], p, coupling));
+    const grid::Dims gn = blocks[b].dims();
+    io::Hyperslab part;
+    part.global = part.count = {gn.ni, gn.nj, gn.nk};
+    m_parts.push_back(part);
+  }
+}
+
+/// A single block cut into parts along its non-periodic directions; the parts exchange two ghost
+/// layers and their norms; LU-SGS sweeps each part with lagged halo values.
+void FlowSystem::decompose(const config::CaseConfig& c, const grid::Block& global, std::array<flow::FaceBc, 6> faces) {
+  (void)c;
+  auto local = std::make_shared<grid::Block>(global);
+  flow::Coupling coupling;
+  io::Hyperslab part;
+  const grid::Dims n = global.dims();
+  part.global = part.count = {n.ni, n.nj, n.nk};
+  if (parallel::world_size() > 1) {
+    const std::array<bool, 3> splittable{faces[0].type != flow::BcType::kPeriodic,
+                                         faces[2].type != flow::BcType::kPeriodic,
+                                         faces[4].type != flow::BcType::kPeriodic};
+    if (faces[2].type == flow::BcType::kAxis || faces[3].type == flow::BcType::kAxis) {
+      throw core::InputError("a block with an axis face cannot be split over ranks yet; run it on one rank");
+    }
+    const auto reference = flow::BlockSolver::pressure_reference(n, faces);
+    const parallel::Decomposition dec = parallel::decompose({n.ni, n.nj, n.nk}, splittable, 4);
+    *local = grid::cut(global, dec.begin, dec.end);
+    for (int f = 0; f < 6; ++f) {
+      if (dec.neighbour[f] >= 0) faces[f].type = flow::BcType::kHalo;
+      if (f % 2 == 1 && dec.neighbour[f] >= 0) m_locate_extra[f / 2] = 1;
+    }
+    const grid::Dims ln = local->dims();
+    const parallel::PartExchange e =
+        parallel::part_exchange(std::make_shared<parallel::Halo>(dec, std::array<int, 3>{ln.ni, ln.nj, ln.nk}, local->ghosts()));
+    coupling.exchange = e.exchange;
+    coupling.sum = e.sum;
+    coupling.max = e.max;
+    coupling.decomposed = true;
+    if (reference) {
+      bool mine = true;
+      std::array<int, 3> l{};
+      for (int a = 0; a < 3; ++a) {
+        mine = mine && (*reference)[a] >= dec.begin[a] && (*reference)[a] < dec.end[a];
+        l[a] = (*reference)[a] - dec.begin[a];
+      }
+      if (mine) coupling.pressure_reference = l;
+    }
+    part.count = {ln.ni, ln.nj, ln.nk};
+    part.begin = {dec.begin[0], dec.begin[1], dec.begin[2]};
+    core::logger().info("decomposition: {} x {} x {} ranks; this rank's part {} x {} x {} points", dec.dims[0],
+                        dec.dims[1], dec.dims[2], ln.ni, ln.nj, ln.nk);
+  }
+  m_initial_part = std::make_shared<const grid::Block>(*local);
+  m_blocks.push_back(local);
+  m_solvers.push_back(std::make_unique<flow::BlockSolver>(local, faces, m_p, coupling));
+  m_parts.push_back(part);
+}
+
+void FlowSystem::moved(const std::string& when) {
+  for (std::size_t b = 0; b < size(); ++b)
+    if (m_blocks[b]->moving()) m_solvers[b]->update_geometry();
+  connect(when);
+}
+
+void FlowSystem::connect(const std::string& when) {
+  if (m_overset) rebuild_connectivity(when);
+}
+
+void FlowSystem::rebuild_connectivity(const std::string& when) {
+  const bool first = m_conn.iblank.empty();
+  std::vector<overset::BlockView> views;
+  for (std::size_t n = 0; n < size(); ++n) views.push_back({m_blocks[n].get(), m_roles[n]});
+  overset::Options o;
+  if (!first) o.previous = &m_conn;
+  m_conn = overset::connect(views, o);
+  ++m_generation;
+  if (!m_conn.problems.empty()) {
+    std::string list;
+    for (std::size_t m = 0; m < std::min<std::size_t>(m_conn.problems.size(), 5); ++m) {
+      const auto& pr = m_conn.problems[m];
+      list += fmt::format("\n  block '{}' point ({}, {}, {}) (1-based): {}", m_blocks[pr.block]->name(),
+                          pr.point[0] + 1, pr.point[1] + 1, pr.point[2] + 1, pr.what);
+    }
+    throw core::InputError(
+        fmt::format("the overset grids cannot be connected {} ({} points):{}\nthe blocks must overlap by a "
+                    "few cells of the coarser block, and a component's outer faces must lie inside another block "
+                    "(docs/overset.md)",
+                    when, m_conn.problems.size(), list));
+  }
+  for (std::size_t n = 0; n < size(); ++n) m_solvers[n]->iblank() = m_conn.iblank[n];
+  for (const auto& r : m_conn.revived) {
+    const flow::BlockSolver& d = *m_solvers[static_cast<std::size_t>(r.donor.block)];
+    m_solvers[static_cast<std::size_t>(r.block)]->set_point_all_levels(
+        r.point[0], r.point[1], r.point[2],
+        overset::interpolate(r.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
+  }
+  auto& log = core::logger();
+  if (first) {
+    for (const auto& line : overset::summary(views, m_conn)) log.info("overset: {}", line);
+  }
+  long long partial = 0;
+  for (const auto& n : m_conn.counts) partial += n.partial;
+  if (partial > 0) log.debug("overset {}: {} receivers from partial donors", when, partial);
+  if (m_conn.stale > 0) {
+    log.warn("overset {}: {} points came out of holes with no donor and keep their old values", when, m_conn.stale);
+  }
+}
+
+void FlowSystem::fill_fringe(std::size_t b, flow::BlockSolver& self) const {
+  if (m_conn.first.empty()) return;
+  for (std::size_t r = m_conn.first[b]; r < m_conn.first[b + 1]; ++r) {
+    const auto& rec = m_conn.receivers[r];
+    const flow::BlockSolver& d = *m_solvers[static_cast<std::size_t>(rec.donor.block)];
+    self.set_point(rec.point[0], rec.point[1], rec.point[2],
+                   overset::interpolate(rec.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
+  }
+}
+
+void FlowSystem::initialize(const std::function<void(flow::BlockSolver&)>& set) {
+  // Overset blocks twice: the second pass fills each block's receivers from donors already set.
+  for (int pass = 0; pass < (m_overset ? 2 : 1); ++pass)
+    for (auto& s : m_solvers) set(*s);
+}
+
+flow::IterationStats FlowSystem::step(double dt, double t) {
+  if (m_solvers.size() == 1) return m_solvers[0]->step(dt, t);
+  for (auto& s : m_solvers) s->begin_step(dt, t);
+  std::vector<flow::ResidualScale> scale(m_solvers.size());
+  flow::IterationStats all;
+  for (int it = 1; it <= m_p.max_subiterations; ++it) {
+    all = flow::IterationStats{};
+    bool converged = true;
+    for (std::size_t b = 0; b < m_solvers.size(); ++b) {
+      const flow::IterationStats st = m_solvers[b]->subiteration(it, scale[b]);
+      converged = converged && m_solvers[b]->converged(st);
+      for (int v = 0; v < 4; ++v) all.residual[v] = std::max(all.residual[v], st.residual[v]);
+      all.relative_residual = std::max(all.relative_residual, st.relative_residual);
+      if (b == 0 || st.max_divergence > all.max_divergence) all.max_divergence = st.max_divergence, all.worst = st.worst;
+    }
+    all.iterations = it;
+    all.converged = converged;
+    if (converged) break;
+  }
+  for (auto& s : m_solvers) s->end_step();
+  return all;
+}
+
+void FlowSystem::begin_steady() {
+  for (auto& s : m_solvers) s->begin_steady();
+  m_steady_scale.assign(m_solvers.size(), {});
+}
+
+flow::IterationStats FlowSystem::iterate(int it, double tolerance) {
+  flow::IterationStats all;
+  bool converged = true;
+  for (std::size_t b = 0; b < m_solvers.size(); ++b) {
+    const flow::IterationStats st = m_solvers[b]->subiteration(it, m_steady_scale[b]);
+    converged = converged && (tolerance > 0 ? st.relative_residual < tolerance : m_solvers[b]->converged(st));
+    for (int v = 0; v < 4; ++v) all.residual[v] = std::max(all.residual[v], st.residual[v]);
+    all.relative_residual = std::max(all.relative_residual, st.relative_residual);
+    if (b == 0 || st.max_divergence > all.max_divergence) all.max_divergence = st.max_divergence, all.worst = st.worst;
+  }
+  all.iterations = it;
+  all.converged = converged;
+  return all;
+}
+
+void FlowSystem::check_finite(const std::string& when) const {
+  for (const auto& s : m_solvers) s->check_finite(when);
+}
+
+double FlowSystem::kinetic_energy() const {
+  double ke = 0.0;
+  for (const auto& s : m_solvers) ke += s->kinetic_energy();
+  parallel::sum_all(&ke, 1);
+  return ke;
+}
+
+forces::Wrench FlowSystem::wall_forces(std::size_t b, const flow::Vec3& about) const {
+  return forces::integrate(*m_solvers[b], m_wall_face[b], m_p.nu, about);
+}
+
+Locator FlowSystem::locator() const {
+  if (!m_overset) {
+    const std::shared_ptr<const grid::Block> b = m_initial_part;
+    const std::array<int, 3> extra = m_locate_extra;
+    return [b, extra](const flow::Vec3& x) -> std::optional<std::pair<int, overset::Donor>> {
+      const auto cp = grid::locate(*b, x, extra);
+      if (!cp) return std::nullopt;
+      overset::Donor d;
+      d.weights = cp->weights();
+      for (int m = 0; m < 8; ++m)
+        d.nodes[m] = {cp->cell[0] + (m & 1), cp->cell[1] + ((m >> 1) & 1), cp->cell[2] + ((m >> 2) & 1)};
+      return std::make_pair(0, d);
+    };
+  }
+  // The cell finders of the blocks where they are, remade after each rebuild (the blocks moved).
+  struct Cache {
+    long generation = -1;
+    std::vector<overset::CellFinder> finders;
+  };
+  auto cache = std::make_shared<Cache>();
+  return [this, cache](const flow::Vec3& x) -> std::optional<std::pair<int, overset::Donor>> {
+    if (cache->generation != m_generation) {
+      cache->finders.clear();
+      for (std::size_t n = 0; n < size(); ++n) cache->finders.emplace_back(overset::BlockView{m_blocks[n].get(), m_roles[n]});
+      cache->generation = m_generation;
+    }
+    std::optional<std::pair<int, overset::Donor>> best;
+    for (std::size_t n = 0; n < size(); ++n) {
+      auto d = cache->finders[n].find(x);
+      if (!d) continue;
+      const grid::Block& b = *m_blocks[n];
+      bool hole = false;
+      double vol = 0.0;
+      for (const auto& q : d->nodes) {
+        hole = hole || m_conn.iblank[n][b.index(q[0], q[1], q[2])] == overset::kHole;
+        vol += b.volume(q[0], q[1], q[2]);
+      }
+      d->volume = vol / 8.0;
+      if (!hole && (!best || d->volume < best->second.volume)) best = std::make_pair(static_cast<int>(n), *d);
+    }
+    return best;
+  };
+}
+
+}  // namespace freeflight::app

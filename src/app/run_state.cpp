@@ -1,0 +1,135 @@
+#include "freeflight/app/run_state.hpp"
+
+#include <fmt/format.h>
+
+#include "freeflight/app/cli.hpp"
+#include "freeflight/config/loader.hpp"
+#include "freeflight/core/error.hpp"
+#include "freeflight/parallel/environment.hpp"
+
+namespace freeflight::app {
+namespace {
+
+/// Names and units of the solution datasets (p, u, v, w).
+constexpr const char* kVar[4] = {"p", "u", "v", "w"};
+constexpr const char* kVarUnits[4] = {"rho u_ref^2 (non-dimensional pressure)", "u_ref", "u_ref", "u_ref"};
+
+std::vector<double> values(const core::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+core::Vec3 vec3(const std::vector<double>& v, const std::string& what) {
+  if (v.size() != 3) throw core::IoError(fmt::format("snapshot: {} has {} values, not 3", what, v.size()));
+  return core::Vec3(v[0], v[1], v[2]);
+}
+
+void write_body(io::SnapshotWriter& out, const RunState& s) {
+  const dynamics::RigidState& b = *s.body;
+  out.vector("rigid_body", "x_G", values(b.x_G), "m (CM position, global axes)");
+  out.vector("rigid_body", "v_G", values(b.v_G), "m/s (CM velocity, global axes)");
+  out.vector("rigid_body", "e", {b.e[0], b.e[1], b.e[2], b.e[3]}, "1 (unit quaternion body -> global, e0 scalar)");
+  out.vector("rigid_body", "w_B", values(b.w_B), "rad/s (angular velocity, body axes)");
+  if (s.wrench) {
+    out.vector("rigid_body", "F_G", values(s.wrench->F_G), "N (aerodynamic force of the last step, global axes)");
+    out.vector("rigid_body", "N_B", values(s.wrench->N_B),
+               "N m (aerodynamic torque about the CM of the last step, body axes)");
+  }
+  if (s.wrench_before) {
+    // The wrench one flow step earlier: the start of the next step's linear interpolation.
+    out.vector("rigid_body", "F_G_previous", values(s.wrench_before->F_G),
+               "N (aerodynamic force one step earlier, global axes)");
+    out.vector("rigid_body", "N_B_previous", values(s.wrench_before->N_B),
+               "N m (aerodynamic torque about the CM one step earlier, body axes)");
+  }
+}
+
+std::vector<io::XdmfBlock> write_blocks(io::SnapshotWriter& w, const FlowSystem& f) {
+  std::vector<io::XdmfBlock> xdmf;
+  for (std::size_t n = 0; n < f.size(); ++n) {
+    const flow::BlockSolver& s = f.solver(n);
+    const io::Hyperslab& part = f.part(n);
+    const grid::Block& b = f.block(n);
+    const std::string g = "blocks/" + b.name();
+    w.field(g, "x", part, grid::real_points(b, b.x()), "L_ref");
+    w.field(g, "y", part, grid::real_points(b, b.y()), "L_ref");
+    w.field(g, "z", part, grid::real_points(b, b.z()), "L_ref");
+    for (int c = 0; c < 4; ++c) {
+      w.field(g, kVar[c], part, s.real_values(0, c), kVarUnits[c]);
+      w.field(g, std::string(kVar[c]) + "_previous", part, s.real_values(1, c), kVarUnits[c]);
+    }
+    std::vector<std::int8_t> ib;
+    ib.reserve(part.size());
+    for (int k = 0; k < b.dims().nk; ++k)
+      for (int j = 0; j < b.dims().nj; ++j)
+        for (int i = 0; i < b.dims().ni; ++i) ib.push_back(s.iblank()[b.index(i, j, k)]);
+    w.field(g, "iblank", part, ib, "1 field point, 0 hole, -1 fringe receiver");
+    const auto vort = s.vorticity();
+    for (int c = 0; c < 3; ++c) w.field(g, fmt::format("vorticity_{}", "xyz"[c]), part, vort[c], "u_ref / L_ref");
+    io::XdmfBlock xb;
+    xb.name = b.name();
+    xb.dims = part.global;
+    xb.scalars = {"p", "iblank"};
+    xb.vectors = {{"velocity", {"u", "v", "w"}}, {"vorticity", {"vorticity_x", "vorticity_y", "vorticity_z"}}};
+    xdmf.push_back(xb);
+  }
+  return xdmf;
+}
+
+}  // namespace
+
+std::vector<io::XdmfBlock> write_state(io::SnapshotWriter& w, const RunState& s) {
+  std::vector<io::XdmfBlock> xdmf;
+  if (s.flow) xdmf = write_blocks(w, *s.flow);
+  if (s.body) write_body(w, s);
+  return xdmf;
+}
+
+void read_body_state(const io::SnapshotReader& r, const RunState& s) {
+  dynamics::RigidState& b = *s.body;
+  b.x_G = vec3(r.vector("rigid_body", "x_G"), "x_G");
+  b.v_G = vec3(r.vector("rigid_body", "v_G"), "v_G");
+  b.w_B = vec3(r.vector("rigid_body", "w_B"), "w_B");
+  const auto e = r.vector("rigid_body", "e");
+  if (e.size() != 4) throw core::IoError(fmt::format("snapshot: the quaternion has {} values, not 4", e.size()));
+  b.e = dynamics::Quat(e[0], e[1], e[2], e[3]);
+  dynamics::Wrench stored;
+  stored.F_G = vec3(r.vector("rigid_body", "F_G"), "F_G");
+  stored.N_B = vec3(r.vector("rigid_body", "N_B"), "N_B");
+  if (s.wrench) *s.wrench = stored;
+  if (!s.wrench_before) return;
+  *s.wrench_before = stored;
+  if (r.has("rigid_body", "F_G_previous") && r.has("rigid_body", "N_B_previous")) {
+    const auto F = r.vector("rigid_body", "F_G_previous"), N = r.vector("rigid_body", "N_B_previous");
+    if (F.size() == 3 && N.size() == 3) *s.wrench_before = {core::Vec3(F[0], F[1], F[2]), core::Vec3(N[0], N[1], N[2])};
+  }
+}
+
+void read_flow_state(const io::SnapshotReader& r, const RunState& s) {
+  FlowSystem& f = *s.flow;
+  for (std::size_t b = 0; b < f.size(); ++b) {
+    const std::string g = "blocks/" + f.block(b).name();
+    std::array<std::vector<double>, 4> current, previous;
+    for (int v = 0; v < 4; ++v) {
+      current[v] = r.field(g, kVar[v], f.part(b));
+      previous[v] = r.field(g, std::string(kVar[v]) + "_previous", f.part(b));
+    }
+    f.solver(b).restore(current, previous, r.info().time_levels, r.info().time);
+  }
+}
+
+io::SnapshotInfo snapshot_info(const config::CaseConfig& c, std::int64_t step, double time, double dt, double cycle,
+                               const std::string& phase, int time_levels) {
+  io::SnapshotInfo i;
+  i.code_version = version_text();
+  i.case_name = c.case_.name;
+  i.case_type = c.case_.type;
+  i.case_yaml = config::to_yaml(c);
+  i.step = step;
+  i.time = time;
+  i.dt = dt;
+  i.cycle = cycle;
+  i.phase = phase;
+  i.time_levels = time_levels;
+  i.ranks = parallel::world_size();
+  return i;
+}
+
+}  // namespace freeflight::app
