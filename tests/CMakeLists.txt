@@ -55,7 +55,7 @@ freeflight_unit_test(unit_config
   LIBS freeflight::config)
 
 freeflight_unit_test(unit_app
-  SOURCES unit/app/test_time_loop.cpp
+  SOURCES unit/app/test_time_loop.cpp unit/app/test_flier_coupling.cpp
   LIBS freeflight::app)
 
 # The executable as a user runs it: exit codes and messages.

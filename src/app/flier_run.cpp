@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "freeflight/app/body_series.hpp"
+#include "freeflight/app/flier_coupling.hpp"
 #include "freeflight/app/flow_system.hpp"
 #include "freeflight/app/run_kinds.hpp"
 #include "freeflight/app/run_state.hpp"
@@ -25,37 +26,11 @@ namespace {
 
 using kinematics::FrameMotion;
 
-/// The flier's CM frame of a rigid-body state, with the accelerations of its rate (held still when
-/// tethered).
-FrameMotion cm_frame(const dynamics::RigidBody& body, const dynamics::RigidState& s, const dynamics::Wrench& w,
-                     bool moving) {
-  FrameMotion f;
-  f.R = core::rotation_matrix(s.e);
-  f.p = s.x_G;
-  if (!moving) return f;
-  f.v = s.v_G;
-  f.w = f.R * s.w_B;
-  const dynamics::RigidState rate = body.rate(s, w);
-  f.a = rate.v_G;
-  f.alpha = f.R * rate.w_B;  // d(R w_B)/dt = R dw_B/dt (the w x w term vanishes)
-  return f;
-}
-
-/// The frame of a flier's part that a block is attached to (nullptr: the block stays put).
-const FrameMotion* frame_of(const kinematics::FlierPose::Global& g, config::Attachment a) {
-  switch (a) {
-    case config::Attachment::kBody: return &g.body;
-    case config::Attachment::kRightWing: return &g.right_wing;
-    case config::Attachment::kLeftWing: return &g.left_wing;
-    default: return nullptr;
-  }
-}
-
 class FlierRun final : public RunKind {
  public:
   FlierRun(const config::CaseConfig& c, const config::Derived& d, const std::vector<grid::Block>& blocks)
-      : m_c(c), m_d(d), m_fc(c.flow ? *c.flow : config::FlowConfig{}), m_cm(*c.flier->mean_chord),
-        m_force_unit(c.fluid.density * d.u_ref * d.u_ref * m_cm * m_cm), m_flow(c, blocks, flow_params(m_fc, d.reynolds)),
+      : m_c(c), m_d(d), m_fc(c.flow ? *c.flow : config::FlowConfig{}), m_units(flier_units(c, d)),
+        m_flow(c, blocks, flow_params(m_fc, d.reynolds)),
         m_body(make_rigid_body(c)), m_mode(make_wrench_mode(c)), m_pose(make_flier_pose(c, d)),
         m_start(m_pose.global(c.time.start, initial_cm_frame(c))), m_phases(c, d.period) {
     for (const auto& b : c.grid->blocks) m_attached.push_back(config::attachment(b));
@@ -74,7 +49,7 @@ class FlierRun final : public RunKind {
     const flow::State q0(m_fc.initial_pressure, m_fc.initial_velocity[0], m_fc.initial_velocity[1],
                          m_fc.initial_velocity[2]);
     m_flow.initialize([&](flow::BlockSolver& s) { s.initialize(q0, m_c.time.start / m_d.t_ref); });
-    m_wrench = aerodynamic_wrench();
+    m_wrench = flier_wrench(m_flow, m_state, m_units);
     m_wrench_before = m_wrench;
   }
   std::int64_t restore(const io::SnapshotReader& r) override {
@@ -116,7 +91,7 @@ class FlierRun final : public RunKind {
       m_flow.check_finite(fmt::format("step {}", n));
     }
     m_wrench_before = m_wrench;
-    m_wrench = aerodynamic_wrench();
+    m_wrench = flier_wrench(m_flow, m_state, m_units);
     return true;
   }
   void rows(std::int64_t n, double t) override {
@@ -127,10 +102,10 @@ class FlierRun final : public RunKind {
       m_history->row({double(n), t, double(st.iterations), st.relative_residual, st.residual[0], st.residual[1],
                       st.residual[2], st.residual[3], st.max_divergence});
     }
-    const double torque_unit = m_force_unit * m_cm;
+    const double force = m_units.force, torque = m_units.torque();
     for (std::size_t b : m_flow.solids()) {
-      const forces::Wrench w = m_flow.wall_forces(b, m_state.x_G / m_cm);
-      const core::Vec3 F = w.force() * m_force_unit, Fp = w.pressure * m_force_unit, N = w.torque * torque_unit;
+      const forces::Wrench w = m_flow.wall_forces(b, m_state.x_G / m_units.length);
+      const core::Vec3 F = w.force() * force, Fp = w.pressure * force, N = w.torque * torque;
       m_forces->row({double(n), t, double(b), F.x(), F.y(), F.z(), Fp.x(), Fp.y(), Fp.z(), N.x(), N.y(), N.z()});
     }
   }
@@ -158,34 +133,16 @@ class FlierRun final : public RunKind {
       throw core::DivergedError(fmt::format("the rigid-body state is not finite after step {} (t = {:.6g} s)", n, t));
     }
   }
-  /// Moves every attached block to its part's frame at t (SI frames; the blocks are non-dimensional and
-  /// placed relative to where they were made) and connects the blocks there.
+  /// Moves the attached blocks to their parts' frames at t and connects the blocks there.
   void place(double t, const FrameMotion& cm_now, const std::string& when) {
-    const kinematics::FlierPose::Global now = m_pose.global(t, cm_now);
-    for (std::size_t b = 0; b < m_flow.size(); ++b) {
-      const FrameMotion *f0 = frame_of(m_start, m_attached[b]), *f = frame_of(now, m_attached[b]);
-      if (f0 && f) m_flow.block(b).move(kinematics::placement(*f0, *f, m_cm, m_d.t_ref, m_d.u_ref));
-    }
+    place_flier_blocks(m_flow, m_pose, m_start, m_attached, t, cm_now, m_units);
     m_flow.moved(when);
-  }
-  /// The solids' walls' forces summed as the rigid body's wrench: SI, torque about the CM in body axes.
-  dynamics::Wrench aerodynamic_wrench() const {
-    core::Vec3 F = core::Vec3::Zero(), N = core::Vec3::Zero();
-    for (std::size_t b : m_flow.solids()) {
-      const forces::Wrench w = m_flow.wall_forces(b, m_state.x_G / m_cm);
-      F += w.force();
-      N += w.torque;
-    }
-    dynamics::Wrench out;
-    out.F_G = F * m_force_unit;
-    out.N_B = core::rotation_matrix(m_state.e).transpose() * (N * (m_force_unit * m_cm));
-    return out;
   }
 
   const config::CaseConfig& m_c;
   const config::Derived& m_d;
   const config::FlowConfig m_fc;
-  const double m_cm, m_force_unit;
+  const FlierUnits m_units;
   FlowSystem m_flow;
   const dynamics::RigidBody m_body;
   const dynamics::WrenchMode m_mode;

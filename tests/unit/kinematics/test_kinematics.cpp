@@ -265,6 +265,15 @@ TEST(Pose, BodyOscillationKeepsTheFlierCentreOfMassFixed) {
     EXPECT_LT(cm.norm(), 1e-18);
     EXPECT_EQ(l.body.p.y(), 0.0);  // in the x'z' plane
     EXPECT_GT(l.body.p.norm(), 0.0);
+    // The body's velocity and acceleration against central differences of its position (the
+    // oscillation enters the body grid's wall velocity and acceleration).
+    const double h = 1e-5 * kT;
+    const FlierLocalPose lm = pose.local(c * kT - h), lp = pose.local(c * kT + h);
+    const Vec3 v_fd = (lp.body.p - lm.body.p) / (2 * h), a_fd = (lp.body.p - 2.0 * l.body.p + lm.body.p) / (h * h);
+    const Vec3 av_fd = (lp.body.v - lm.body.v) / (2 * h);
+    EXPECT_LT((l.body.v - v_fd).norm(), 1e-6 * l.body.v.norm() + 1e-12) << c;
+    EXPECT_LT((l.body.a - av_fd).norm(), 1e-6 * l.body.a.norm()) << c;
+    EXPECT_LT((l.body.a - a_fd).norm(), 1e-3 * l.body.a.norm()) << c;  // the second difference loses digits
   }
 }
 
