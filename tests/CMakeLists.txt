@@ -88,9 +88,9 @@ freeflight_unit_test(validation_unsteady
 set(FREEFLIGHT_MPIEXEC ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe --allow-run-as-root)
 add_test(NAME mpi_dry_run_2_ranks
   COMMAND ${CMAKE_COMMAND} -E env OMPI_MCA_rmaps_base_oversubscribe=1
-          bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/expect.sh 0 "on 2 ranks"
-          ${FREEFLIGHT_MPIEXEC} $<TARGET_FILE:freeflight> ${PROJECT_SOURCE_DIR}/cases/drosophila/case2.yaml
-          --dry-run --output ${PROJECT_BINARY_DIR}/test-tmp/mpi_dry_run)
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/dry_run_agrees.sh ${PROJECT_BINARY_DIR}/test-tmp/mpi_dry_run
+          ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root -- $<TARGET_FILE:freeflight>
+          ${PROJECT_SOURCE_DIR}/cases/drosophila/case2.yaml)
 add_test(NAME mpi_bad_case_2_ranks
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/expect.sh 2 "must be > 0"
           ${FREEFLIGHT_MPIEXEC} $<TARGET_FILE:freeflight> ${PROJECT_SOURCE_DIR}/cases/drosophila/tethered.yaml

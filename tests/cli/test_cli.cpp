@@ -275,8 +275,13 @@ TEST(Cli, KinematicsExportCoversTheSchedule) {
   EXPECT_NEAR(c.at(250, "aspa_deg"), 50.0, 1e-9);   // cycle 3
   EXPECT_NEAR(c.at(550, "aspa_deg"), 62.0, 1e-6);   // cycle 6, mid-cycle
   EXPECT_NEAR(c.at(950, "amplitude_deg"), 136.5, 1e-6);
+  // The left wing's angles come from its own frame (the pose's mirror image, taken apart again), the
+  // right's from the schedule: they agree where the frames are right.
   for (std::size_t i = 0; i < c.rows.size(); i += 37) {
-    EXPECT_EQ(c.at(i, "left_positional_deg"), c.at(i, "right_positional_deg"));
+    for (const char* a : {"positional", "elevation", "feathering"}) {
+      EXPECT_NEAR(c.at(i, std::string("left_") + a + "_deg"), c.at(i, std::string("right_") + a + "_deg"), 1e-9)
+          << a << " row " << i;
+    }
   }
   const Result bad = run("kinematics " + kCases + "verification/free_fall.yaml --output " + out.string());
   EXPECT_EQ(bad.code, 2);

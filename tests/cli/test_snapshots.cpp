@@ -4,6 +4,8 @@
 // and continued, a tethered snapshot starting free flight, and what a restart must refuse (exit 2).
 // Snapshots are compared with h5diff (hdf5-tools): exit 0 when the datasets are equal.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <sys/wait.h>
 
 #include <array>
@@ -354,9 +356,26 @@ TEST(Snapshots, TetheredFlierInTheFluidRestartsIntoFreeFlightWithItsFlow) {
   EXPECT_EQ(slurp(full / "timeseries.csv"), slurp(free / "timeseries.csv"));
   EXPECT_EQ(slurp(full / "forces.csv"), slurp(free / "forces.csv"));
   EXPECT_EQ(slurp(full / "flow_history.csv"), slurp(free / "flow_history.csv"));
-  // Free flight moved the body: the CM left the origin once released (tethered rows stay at 0).
+  // Free flight moved the body as its forces say: with the wrench held over each step (the default),
+  // step n accelerates the CM by F_z(n-1) / M - g, F_z the sum over the solids of forces.csv, and RK4
+  // integrates that constant acceleration exactly: Z and Vz from the recursion, from rest at step 8
+  // (tethered rows stay at 0). Gravity alone, or a force of the wrong sign or unit, is far off.
   const auto rows = freeflight::test::read_csv_rows(free / "timeseries.csv");
+  const auto forces = freeflight::test::read_csv_rows(free / "forces.csv");
   ASSERT_EQ(rows.size(), 12u);
   EXPECT_EQ(rows[8][5], 0.0);
-  EXPECT_NE(rows[11][5], 0.0);
+  const double M = 0.96e-6, g = 9.80665, dt = 1.0 / (218.0 * 8);
+  double Z = 0.0, Vz = 0.0, gravity_only = 0.0;
+  for (std::size_t n = 9; n <= 11; ++n) {
+    double Fz = 0.0;
+    for (const auto& f : forces)
+      if (f[0] == static_cast<double>(n - 1)) Fz += f[5];
+    const double a = Fz / M - g;
+    Z += Vz * dt + 0.5 * a * dt * dt;
+    Vz += a * dt;
+    gravity_only = -0.5 * g * std::pow((n - 8) * dt, 2);
+    EXPECT_NEAR(rows[n][5], Z, 1e-9 * std::abs(Z)) << "step " << n;
+    EXPECT_NEAR(rows[n][8], Vz, 1e-9 * std::abs(Vz)) << "step " << n;
+  }
+  EXPECT_GT(std::abs(Z - gravity_only), 1e-3 * std::abs(gravity_only));  // the fluid's force shows
 }

@@ -40,14 +40,17 @@ TEST(Decomposition, CavityAgreesAtOneTwoThreeAndFourRanks) {
   }
   for (int r = 1; r < 4; ++r) {
     double du = 0.0, dv = 0.0;
+    ASSERT_EQ(u[0].size(), 129u);
     ASSERT_EQ(u[r].size(), u[0].size());
+    ASSERT_EQ(v[r].size(), 129u);
     for (std::size_t m = 0; m < u[0].size(); ++m) {
       du = std::max(du, std::abs(u[r][m][5] - u[0][m][5]));
       dv = std::max(dv, std::abs(v[r][m][6] - v[0][m][6]));
     }
     std::printf("cavity 21x21, %d ranks vs 1: max |du| = %.2e, max |dv| = %.2e\n", r + 1, du, dv);
-    EXPECT_LT(du, 1e-6);
-    EXPECT_LT(dv, 1e-6);
+    // Measured 2.0e-13 to 3.8e-13 (the order of the reductions): round-off, not a lagged halo.
+    EXPECT_LT(du, 1e-12);
+    EXPECT_LT(dv, 1e-12);
   }
 }
 

@@ -1,6 +1,9 @@
-// Lid-driven cavity against Ghia, Ghia & Shin (1982), Tables I and II: u on the vertical and v on the
-// horizontal centre line, Re = 100 on 65 x 65 within an RMS of 1.5% of the lid speed and Re = 1000 on
-// a wall-clustered 97 x 97 grid within 2.5%, run as a user runs them (the shipped cases).
+// Lid-driven cavity against Ghia, Ghia & Shin (1982, J. Comput. Phys. 48, Tables I and II): u on the
+// vertical and v on the horizontal centre line, run as a user runs them (the shipped cases). Measured:
+// Re = 100 on 65 x 65, RMS 0.0014 (u) and 0.0027 (v) of the lid speed; Re = 1000 on a wall-clustered
+// 97 x 97 grid, 0.0030 and 0.0032. The limits are about twice that, so that a regression of the wall
+// condition or the dissipation fails (the paper's wall pressure condition gave 0.0060/0.0047 at
+// Re = 1000, docs/method.md "Wall pressure").
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -68,16 +71,16 @@ std::pair<double, double> cavity_rms(const std::string& case_file, const std::st
 TEST(Cavity, Re100On65x65MatchesGhia) {
   const auto [rms_u, rms_v] = cavity_rms("cavity.yaml", "cavity_re100", 1);
   std::printf("cavity Re=100 65x65: RMS(u - Ghia) = %.4f, RMS(v - Ghia) = %.4f of the lid speed\n", rms_u, rms_v);
-  EXPECT_LT(rms_u, 0.015);
-  EXPECT_LT(rms_v, 0.015);
+  EXPECT_LT(rms_u, 0.003);
+  EXPECT_LT(rms_v, 0.0055);
 }
 
 TEST(Cavity, Re1000OnAStretched97x97MatchesGhia) {
   const auto [rms_u, rms_v] = cavity_rms("cavity_re1000.yaml", "cavity_re1000", 2);
   std::printf("cavity Re=1000 97x97 stretched: RMS(u - Ghia) = %.4f, RMS(v - Ghia) = %.4f of the lid speed\n", rms_u,
               rms_v);
-  EXPECT_LT(rms_u, 0.025);
-  EXPECT_LT(rms_v, 0.025);
+  EXPECT_LT(rms_u, 0.006);
+  EXPECT_LT(rms_v, 0.0065);
 }
 
 TEST(Cavity, SteadyProfilesBarelyDependOnBeta) {
@@ -103,6 +106,8 @@ TEST(Cavity, SteadyProfilesBarelyDependOnBeta) {
     ASSERT_EQ(run(args, log), 0) << log;
     u.push_back(read_csv_rows(out / "lines" / "u_vertical.csv"));
     v.push_back(read_csv_rows(out / "lines" / "v_horizontal.csv"));
+    ASSERT_EQ(u.back().size(), 129u) << "the line files must hold the case's 129 points";
+    ASSERT_EQ(v.back().size(), 129u);
   }
   double du = 0.0, dv = 0.0;
   for (std::size_t m = 0; m < u[0].size(); ++m) {

@@ -1,8 +1,9 @@
 // Stokes' second problem as a moving grid (the ALE terms and moving walls through the executable):
 // the whole block oscillates with u = cos(omega t) in x, the plate is a plain wall moving with it, so
 // the flow is driven by the grid motion alone. Amplitude and phase at y = delta/2, delta and 2 delta
-// in the 6th period within 2% of exp(-y/delta) and y/delta (measured -0.26/-0.38/-0.74% and
-// -0.33/+0.12/-0.40%, the same to 4 digits as the case driven by the wall velocity).
+// in the 6th period against Stokes' solution (Stokes 1851; Schlichting & Gersten, Boundary-Layer
+// Theory, the oscillating wall) exp(-y/delta) and y/delta: measured -0.26/-0.38/-0.74% in amplitude and
+// -0.33/+0.12/-0.40% in phase; limits 1.5% and 0.8%, about twice that.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,7 +43,7 @@ TEST(MovingGrid, StokesPlateDrivenByTheGridMotion) {
     std::printf("moving-grid Stokes plate, y = %.2f delta: amplitude %.5f (exact %.5f, %+.2f%%), phase %.5f (exact %.5f, "
                 "%+.2f%%)\n",
                 y / delta, amp, amp_exact, 100 * (amp / amp_exact - 1), phase, phase_exact, 100 * (phase / phase_exact - 1));
-    EXPECT_NEAR(amp, amp_exact, 0.02 * amp_exact);
-    EXPECT_NEAR(phase, phase_exact, 0.02 * phase_exact);
+    EXPECT_NEAR(amp, amp_exact, 0.015 * amp_exact);
+    EXPECT_NEAR(phase, phase_exact, 0.008 * phase_exact);
   }
 }

@@ -6,8 +6,8 @@
 // Measured (dt = 0.05, Re = 20): box 33^2 alone max |u - u_exact| = 9.5e-3; box 33^2 + patch 25^2
 // 1.54e-2 (the interpolation at the overset boundaries costs a factor 1.6 on this coarse grid); box 65^2
 // + patch 49^2 4.1e-3 (order 1.9; the box alone 2.3e-3); the patch turning by 0.5 rad during the run
-// (connectivity rebuilt every step) 1.7e-2. Tolerances: 2e-2 coarse (and at most twice the box alone),
-// 6e-3 fine, a refinement ratio above 3, 2.5e-2 turning. A broken fringe exchange (receivers left at
+// (connectivity rebuilt every step) 1.69e-2. Tolerances: 2e-2 coarse (and at most twice the box alone),
+// 6e-3 fine, a refinement ratio above 3, 2.5e-2 turning with the patch's corner where the turn puts it. A broken fringe exchange (receivers left at
 // the initial field) is off by about 1 - F = 0.1 in the patch.
 #include <gtest/gtest.h>
 
@@ -70,18 +70,34 @@ TEST(Overset, TaylorGreenOnAPatchConvergesAtSecondOrder) {
   EXPECT_GT(coarse / fine, 3.0);
 }
 
+/// The first value of dataset `name` in a snapshot (h5dump, 15 digits).
+double first_value(const fs::path& h5, const std::string& name) {
+  std::string out;
+  freeflight::test::run_command("h5dump -m %.15g -d " + name + " -s 0,0,0 -c 1,1,1 " + h5.string(), out);
+  const auto at = out.find("(0,0,0):");
+  return at == std::string::npos ? std::nan("") : std::stod(out.substr(at + 8));
+}
+
 TEST(Overset, TaylorGreenWithATurningPatch) {
+  // The error alone cannot tell a turning patch from one left in place (1.54e-2 static): the patch's
+  // corner must also have turned by Omega t = 0.5 rad about its centre (3.15, 3.15) from (2, 2).
   const double err = run_and_measure("tg_overset_turning", "taylor_green_overset.yaml",
-                                     " --set flow.max_subiterations=30 --set "
+                                     " --set flow.max_subiterations=30 --set output.snapshots.every_steps=20 --set "
                                      "'grid.blocks[1].motion.angular_velocity=[0,0,0.5]'");
   EXPECT_LT(err, 2.5e-2);
+  const fs::path snap = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / "tg_overset_turning" / "snapshots" /
+                        "snapshot_00000020.h5";
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  EXPECT_NEAR(first_value(snap, "/blocks/patch/x"), 3.15 + (-1.15 * c + 1.15 * s), 1e-12);
+  EXPECT_NEAR(first_value(snap, "/blocks/patch/y"), 3.15 + (-1.15 * s - 1.15 * c), 1e-12);
 }
 
 // Steady flow past a sphere at Re = 100 (cases/validation/sphere_re100.yaml: O-grid 41 x 25 x 25 overset
 // on a 61 x 41 x 41 box, the coarse grid the suite can afford, about 2 minutes). Published: C_D = 1.09,
-// L_s / D = 0.87 (method.md E.2; the project's acceptance there is 3% and 0.05, for a converged grid).
-// Measured on this grid: C_D = 1.135 (+4.1%), L_s / D = 0.744, side forces below 1e-5 of the drag.
-// Tolerances for this grid: C_D within 6%, L_s / D within 0.2, side forces below 1e-3 of the drag.
+// L_s / D = 0.87 (Johnson & Patel 1999, J. Fluid Mech. 378; method.md E.2, whose acceptance is 3% and
+// 0.05 for a converged grid). Measured on this grid: C_D = 1.1347 (+4.1%), L_s / D = 0.744 (-0.126),
+// side forces below 1e-5 of the drag. Limits for this grid, just above what it gives (its error is the
+// open question of the sphere issue): C_D within 5%, L_s / D within 0.15, side forces below 1e-3.
 TEST(Overset, SphereAtReynolds100) {
   const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / "sphere_re100";
   fs::remove_all(out);
@@ -104,7 +120,7 @@ TEST(Overset, SphereAtReynolds100) {
   }
   std::printf("sphere Re = 100: C_D = %.4f (published 1.09, %+.1f%%), pressure part %.4f, L_s/D = %.3f (published 0.87)\n",
               cd, 100 * (cd / 1.09 - 1), last[6] / (0.5 * std::numbers::pi / 4.0), ls);
-  EXPECT_NEAR(cd, 1.09, 0.06 * 1.09);
-  EXPECT_NEAR(ls, 0.87, 0.2);
+  EXPECT_NEAR(cd, 1.09, 0.05 * 1.09);
+  EXPECT_NEAR(ls, 0.87, 0.15);
   EXPECT_LT(std::hypot(last[4], last[5]), 1e-3 * last[3]);
 }

@@ -1,6 +1,7 @@
-// Unsteady verification of the flow solver against analytic solutions (method.md E.3):
-// the 2-D Taylor-Green vortex (energy decay, BDF2 order in time, order in space) and Stokes' second
-// problem (the oscillating plate). Run on the solver directly; small grids to fit the CI budget.
+// Unsteady verification of the flow solver against analytic solutions (method.md E.3): the 2-D
+// Taylor-Green vortex (Taylor & Green 1937; energy decay exp(-4 nu t), BDF2 order in time, order in
+// space) and Stokes' second problem (Stokes 1851, the oscillating plate; Schlichting & Gersten,
+// Boundary-Layer Theory). Run on the solver directly; small grids to fit the CI budget.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -153,7 +154,8 @@ TEST(StokesPlate, AmplitudeAndPhaseAtThreeDepths) {
                 "rel. %.2e)\n",
                 depths[m] / delta, A, A_exact, std::abs(A - A_exact) / A_exact, phi, phi_exact,
                 std::abs(phi - phi_exact) / phi_exact);
-    EXPECT_NEAR(A, A_exact, 0.02 * A_exact);
-    EXPECT_NEAR(phi, phi_exact, 0.02 * phi_exact);
+    // Measured: amplitude 0.14/0.22/0.47%, phase 0.14/0.14/0.20% low; limits about twice that.
+    EXPECT_NEAR(A, A_exact, 0.01 * A_exact);
+    EXPECT_NEAR(phi, phi_exact, 0.004 * phi_exact);
   }
 }

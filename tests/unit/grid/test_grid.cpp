@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -23,23 +24,27 @@ namespace fs = std::filesystem;
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-/// A smooth curvilinear block: a sheared, twisted box with random smooth perturbations (ghosts from
-/// the same mapping).
-Block perturbed_block(int n, unsigned seed) {
+/// A smooth mapping: a sheared, twisted box with random smooth perturbations, of (x, y, z) in the unit
+/// box's coordinates.
+std::function<Vec3(double, double, double)> perturbed_mapping(unsigned seed) {
   std::mt19937 g(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  double a[9];
+  std::array<double, 9> a;
   for (double& v : a) v = 0.05 * u(g);
+  return [a](double x, double y, double z) {
+    return Vec3(x + 0.2 * y + a[0] * std::sin(3 * y + 1) * std::cos(2 * z) + a[1] * x * x,
+                y + a[2] * std::sin(2 * x) * std::sin(z + 0.3) + a[3] * std::cos(4 * z) + 0.1 * z,
+                z + a[4] * std::sin(x * y * 5) + a[5] * std::cos(3 * x + 2 * y) + 0.15 * x);
+  };
+}
+
+/// The block of that mapping on n x (n+3) x (n-2) points (ghosts from the same mapping).
+Block perturbed_block(int n, unsigned seed) {
+  const auto map = perturbed_mapping(seed);
   Block b("perturbed", {n, n + 3, n - 2}, 2);
   for (int k = -2; k < b.dims().nk + 2; ++k)
     for (int j = -2; j < b.dims().nj + 2; ++j)
-      for (int i = -2; i < b.dims().ni + 2; ++i) {
-        const double x = double(i) / (n - 1), y = double(j) / (n + 2), z = double(k) / (n - 3);
-        b.set_point(i, j, k,
-                    {x + 0.2 * y + a[0] * std::sin(3 * y + 1) * std::cos(2 * z) + a[1] * x * x,
-                     y + a[2] * std::sin(2 * x) * std::sin(z + 0.3) + a[3] * std::cos(4 * z) + 0.1 * z,
-                     z + a[4] * std::sin(x * y * 5) + a[5] * std::cos(3 * x + 2 * y) + 0.15 * x});
-      }
+      for (int i = -2; i < b.dims().ni + 2; ++i) b.set_point(i, j, k, map(double(i) / (n - 1), double(j) / (n + 2), double(k) / (n - 3)));
   b.compute_metrics();
   return b;
 }
@@ -63,8 +68,25 @@ TEST(Metrics, IdentitiesHoldToRoundOffOnAPerturbedBlock) {
   for (unsigned seed : {1u, 2u, 3u}) {
     const Block b = perturbed_block(17, seed);
     EXPECT_LT(metric_identity_error(b), 1e-12) << seed;
-    // And the metrics are those of the mapping: 1/J > 0 and close to the analytic determinant.
-    EXPECT_GT(b.volume(5, 5, 5), 0.0);
+    // And the metrics are those of the mapping: 1/J is the determinant of d(x, y, z)/d(i, j, k), here
+    // from the mapping's own derivatives (central differences of step 1e-5 in the unit box, accurate to
+    // 1e-9), to the scheme's second order on this grid (measured 2.2e-4 to 4.5e-4 relative; limit 1e-3).
+    const auto map = perturbed_mapping(seed);
+    const int n = 17;
+    const double hx = 1.0 / (n - 1), hy = 1.0 / (n + 2), hz = 1.0 / (n - 3), e = 1e-5;
+    double worst = 0.0;
+    for (int k = 2; k < b.dims().nk - 2; k += 3)
+      for (int j = 2; j < b.dims().nj - 2; j += 3)
+        for (int i = 2; i < b.dims().ni - 2; i += 3) {
+          const double x = i * hx, y = j * hy, z = k * hz;
+          Mat3 D;
+          D.col(0) = (map(x + e, y, z) - map(x - e, y, z)) / (2 * e) * hx;
+          D.col(1) = (map(x, y + e, z) - map(x, y - e, z)) / (2 * e) * hy;
+          D.col(2) = (map(x, y, z + e) - map(x, y, z - e)) / (2 * e) * hz;
+          worst = std::max(worst, std::abs(b.volume(i, j, k) / D.determinant() - 1.0));
+        }
+    std::printf("perturbed block %u: 1/J vs the mapping's determinant, worst relative difference %.2e\n", seed, worst);
+    EXPECT_LT(worst, 1e-3) << seed;
   }
 }
 

@@ -59,7 +59,14 @@ Vec3 fd_omega(const std::function<Mat3(double)>& R, double t, double h) {
 TEST(Waveform, MaedaBaseSetHasItsKnownExtremes) {
   const auto w = maeda();
   const AngleStats pos = angle_stats(*w, 0), elev = angle_stats(*w, 1), feath = angle_stats(*w, 2);
-  // method.md C.1 (derived from the coefficients on 2000 points): 143.5 deg peak to peak, mean 13.0 deg.
+  // method.md C.1: 143.5 deg peak to peak, mean 13.0 deg. These figures were themselves derived from the
+  // same coefficients (on 2000 points), so they check the evaluation, not the data. Independent of the
+  // sampling: the mean of a Fourier series is its constant term (0.22700 rad), and at an extreme the
+  // analytic rate vanishes.
+  EXPECT_NEAR(pos.mean, 0.22700, 1e-12);
+  EXPECT_NEAR(elev.mean, 0.16125, 1e-12);
+  EXPECT_NEAR(feath.mean, -0.00864, 1e-12);
+  EXPECT_NEAR(w->at(pos.s_min).positional.d1, 0.0, 1e-9);
   EXPECT_NEAR(pos.peak_to_peak() / kDeg, 143.5, 0.05);
   EXPECT_NEAR(pos.mean / kDeg, 13.0, 0.05);
   EXPECT_NEAR(pos.max / kDeg, 85.9, 0.05);
@@ -72,8 +79,8 @@ TEST(Waveform, MaedaBaseSetHasItsKnownExtremes) {
 }
 
 TEST(Waveform, AnalyticDerivativesMatchFiniteDifferences) {
-  const BermanWangWaveform bw({71.2 * kDeg, 0.6, 13 * kDeg, 85.9 * kDeg, 9.2 * kDeg, -25.3 * kDeg, 9.2 * kDeg, 2,
-                               58.9 * kDeg, 1.79, -1.6 * kDeg, -0.5 * kDeg});
+  const BermanWangWaveform bw({71.2 * kDeg, 0.6, 13 * kDeg, 85.9 * kDeg, 9.2 * kDeg, -25.3 * kDeg, 9.2 * kDeg,
+                               2, 58.9 * kDeg, 1.79, -1.6 * kDeg, -0.5 * kDeg});
   const auto f = maeda();
   for (const Waveform* w : {static_cast<const Waveform*>(f.get()), static_cast<const Waveform*>(&bw)}) {
     for (double s : {0.0, 0.13, 0.5, 0.77}) {
@@ -121,21 +128,27 @@ TEST(WingKinematics, AnglesAndRatesAreContinuousAcrossEveryScheduleChange) {
   const auto boundaries = kin.schedule().boundaries();
   ASSERT_EQ(boundaries.size(), 4u);
   for (double tb : boundaries) {
-    // A jump would leave a difference across the boundary that does not shrink with the gap; a
-    // continuous function's difference shrinks in proportion to it.
-    auto gap = [&](double eps) {
-      const WingAngles a = kin.at(tb - eps), b = kin.at(tb + eps);
-      std::array<double, 9> d{};
-      int i = 0;
-      for (auto [x, y] : {std::pair{a.positional, b.positional}, {a.aspa, b.aspa}, {a.elevation, b.elevation}}) {
-        d[i++] = std::abs(x.value - y.value);
-        d[i++] = std::abs(x.d1 - y.d1) * kT;
-        d[i++] = std::abs(x.d2 - y.d2) * kT * kT;
-      }
-      return d;
-    };
-    const auto wide = gap(1e-5 * kT), narrow = gap(1e-7 * kT);
-    for (int i = 0; i < 9; ++i) EXPECT_LE(narrow[i], wide[i] / 50.0 + 1e-9) << "quantity " << i << " at " << tb / kT;
+    // A jump would leave a difference across a point that does not shrink with the gap; a continuous
+    // function's difference shrinks in proportion to it. At the boundary itself the blend is exactly 0
+    // (the window starts there), so the points inside the 0.2 T window, where it moves, are sampled too.
+    for (double at_u : {0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0}) {
+      const double tc = tb + at_u * 0.2 * kT;
+      auto gap = [&](double eps) {
+        const WingAngles a = kin.at(tc - eps), b = kin.at(tc + eps);
+        std::array<double, 9> d{};
+        int i = 0;
+        for (auto [x, y] :
+             {std::pair{a.positional, b.positional}, {a.aspa, b.aspa}, {a.elevation, b.elevation}}) {
+          d[i++] = std::abs(x.value - y.value);
+          d[i++] = std::abs(x.d1 - y.d1) * kT;
+          d[i++] = std::abs(x.d2 - y.d2) * kT * kT;
+        }
+        return d;
+      };
+      const auto wide = gap(1e-5 * kT), narrow = gap(1e-7 * kT);
+      for (int i = 0; i < 9; ++i)
+        EXPECT_LE(narrow[i], wide[i] / 50.0 + 1e-9) << "quantity " << i << " at " << tc / kT;
+    }
     // The transition takes the first 0.2 T of the new row's cycle: before it the old row's values hold
     // exactly, after it the new row's.
     const auto rows = case2_rows();
@@ -149,7 +162,8 @@ TEST(WingKinematics, AnglesAndRatesAreContinuousAcrossEveryScheduleChange) {
   // And the analytic rates of the blended parameters match finite differences inside a blend.
   const double t = boundaries[0] + 0.08 * kT, h = 1e-6 * kT;
   const Parameters p = kin.schedule().at(t);
-  EXPECT_NEAR(p.aspa.d1, (kin.schedule().at(t + h).aspa.value - kin.schedule().at(t - h).aspa.value) / (2 * h),
+  EXPECT_NEAR(p.aspa.d1,
+              (kin.schedule().at(t + h).aspa.value - kin.schedule().at(t - h).aspa.value) / (2 * h),
               1e-6 * std::abs(p.aspa.d1));
   const WingAngles w = kin.at(t);
   EXPECT_NEAR(w.positional.d1, (kin.at(t + h).positional.value - kin.at(t - h).positional.value) / (2 * h),
@@ -269,7 +283,8 @@ TEST(Pose, BodyOscillationKeepsTheFlierCentreOfMassFixed) {
     // oscillation enters the body grid's wall velocity and acceleration).
     const double h = 1e-5 * kT;
     const FlierLocalPose lm = pose.local(c * kT - h), lp = pose.local(c * kT + h);
-    const Vec3 v_fd = (lp.body.p - lm.body.p) / (2 * h), a_fd = (lp.body.p - 2.0 * l.body.p + lm.body.p) / (h * h);
+    const Vec3 v_fd = (lp.body.p - lm.body.p) / (2 * h),
+               a_fd = (lp.body.p - 2.0 * l.body.p + lm.body.p) / (h * h);
     const Vec3 av_fd = (lp.body.v - lm.body.v) / (2 * h);
     EXPECT_LT((l.body.v - v_fd).norm(), 1e-6 * l.body.v.norm() + 1e-12) << c;
     EXPECT_LT((l.body.a - av_fd).norm(), 1e-6 * l.body.a.norm()) << c;
@@ -277,9 +292,9 @@ TEST(Pose, BodyOscillationKeepsTheFlierCentreOfMassFixed) {
   }
 }
 
-// The blend itself, sampled densely across its window: s(u) = (Phi(t_k + u w) - Phi_old) / (Phi_new - Phi_old)
-// is 0 before the window and 1 after it, strictly increasing inside, s(1/2) = 1/2, s(1 - u) = 1 - s(u),
-// and its analytic rate matches finite differences; a change of all three parameters at a cycle
+// The blend itself, sampled densely across its window: s(u) = (Phi(t_k + u w) - Phi_old) / (Phi_new -
+// Phi_old) is 0 before the window and 1 after it, strictly increasing inside, s(1/2) = 1/2, s(1 - u) = 1 -
+// s(u), and its analytic rate matches finite differences; a change of all three parameters at a cycle
 // boundary keeps the wing angles and their rates continuous.
 TEST(Schedule, TheTanhBlendIsAMonotoneSymmetricStep) {
   const double T = 0.005, w = 0.3 * T, A0 = 140 * kDeg, A1 = 160 * kDeg;
@@ -314,7 +329,8 @@ TEST(Schedule, TheTanhBlendIsAMonotoneSymmetricStep) {
   const WingKinematics kin(maeda(), sch, T, 0.0);
   for (double eps : {1e-6 * T, 1e-8 * T}) {
     const WingAngles a = kin.at(T - eps), b = kin.at(T + eps);
-    for (auto [x, y] : {std::pair{a.positional, b.positional}, {a.elevation, b.elevation}, {a.aspa, b.aspa}}) {
+    for (auto [x, y] :
+         {std::pair{a.positional, b.positional}, {a.elevation, b.elevation}, {a.aspa, b.aspa}}) {
       EXPECT_LT(std::abs(x.value - y.value), 1e3 * eps / T) << eps;
       EXPECT_LT(std::abs(x.d1 - y.d1) * T, 1e4 * eps / T) << eps;
     }
