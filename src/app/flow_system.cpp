@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "freeflight/core/error.hpp"
 #include "freeflight/core/logger.hpp"
@@ -236,24 +237,37 @@ void FlowSystem::initialize(const std::function<void(flow::BlockSolver&)>& set) 
     for (auto& s : m_solvers) set(*s);
 }
 
+/// One pseudo-time iteration of every block (block after block, each reading its donors' latest values):
+/// per equation the largest RMS, the largest |div u|, and the system's norm (every solved point of every
+/// block in one L2) relative to its peak `peak` (updated).
+flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak) {
+  flow::IterationStats all;
+  double sq = 0.0;
+  for (std::size_t b = 0; b < m_solvers.size(); ++b) {
+    const flow::IterationStats st = m_solvers[b]->subiteration(it, scale[b]);
+    const double n = st.norm(m_p.beta);
+    sq += st.points * n * n;
+    all.points += st.points;
+    for (int v = 0; v < 4; ++v) all.residual[v] = std::max(all.residual[v], st.residual[v]);
+    if (b == 0 || st.max_divergence > all.max_divergence) all.max_divergence = st.max_divergence, all.worst = st.worst;
+  }
+  const double system = std::sqrt(sq / std::max(all.points, 1.0));
+  peak = std::max(peak, system);
+  all.relative_residual = peak > 0 ? system / peak : 0.0;
+  all.iterations = it;
+  return all;
+}
+
 flow::IterationStats FlowSystem::step(double dt, double t) {
   if (m_solvers.size() == 1) return m_solvers[0]->step(dt, t);
   for (auto& s : m_solvers) s->begin_step(dt, t);
   std::vector<flow::ResidualScale> scale(m_solvers.size());
+  double peak = 0.0;
   flow::IterationStats all;
   for (int it = 1; it <= m_p.max_subiterations; ++it) {
-    all = flow::IterationStats{};
-    bool converged = true;
-    for (std::size_t b = 0; b < m_solvers.size(); ++b) {
-      const flow::IterationStats st = m_solvers[b]->subiteration(it, scale[b]);
-      converged = converged && m_solvers[b]->converged(st);
-      for (int v = 0; v < 4; ++v) all.residual[v] = std::max(all.residual[v], st.residual[v]);
-      all.relative_residual = std::max(all.relative_residual, st.relative_residual);
-      if (b == 0 || st.max_divergence > all.max_divergence) all.max_divergence = st.max_divergence, all.worst = st.worst;
-    }
-    all.iterations = it;
-    all.converged = converged;
-    if (converged) break;
+    all = iterate_blocks(it, scale, peak);
+    all.converged = all.relative_residual < m_p.residual_drop && all.max_divergence < m_p.divergence_tolerance;
+    if (all.converged) break;
   }
   for (auto& s : m_solvers) s->end_step();
   return all;
@@ -262,20 +276,13 @@ flow::IterationStats FlowSystem::step(double dt, double t) {
 void FlowSystem::begin_steady() {
   for (auto& s : m_solvers) s->begin_steady();
   m_steady_scale.assign(m_solvers.size(), {});
+  m_steady_peak = 0.0;
 }
 
 flow::IterationStats FlowSystem::iterate(int it, double tolerance) {
-  flow::IterationStats all;
-  bool converged = true;
-  for (std::size_t b = 0; b < m_solvers.size(); ++b) {
-    const flow::IterationStats st = m_solvers[b]->subiteration(it, m_steady_scale[b]);
-    converged = converged && (tolerance > 0 ? st.relative_residual < tolerance : m_solvers[b]->converged(st));
-    for (int v = 0; v < 4; ++v) all.residual[v] = std::max(all.residual[v], st.residual[v]);
-    all.relative_residual = std::max(all.relative_residual, st.relative_residual);
-    if (b == 0 || st.max_divergence > all.max_divergence) all.max_divergence = st.max_divergence, all.worst = st.worst;
-  }
-  all.iterations = it;
-  all.converged = converged;
+  flow::IterationStats all = iterate_blocks(it, m_steady_scale, m_steady_peak);
+  all.converged = tolerance > 0 ? all.relative_residual < tolerance
+                                : all.relative_residual < m_p.residual_drop && all.max_divergence < m_p.divergence_tolerance;
   return all;
 }
 

@@ -135,6 +135,21 @@ void BlockSolver::update_geometry() {
   if (m_coupling.exchange) m_coupling.exchange({&m_kt[0], &m_kt[1], &m_kt[2]});
   // Face area vectors follow the rotation; the viscous coefficients are invariant.
   update_face_area_vectors();
+  update_viscous_radii();
+}
+
+void BlockSolver::update_viscous_radii() {
+  const std::size_t N = m_block.size();
+  m_visc_sum.assign(N, 0.0);
+  for (int d = 0; d < 3; ++d) m_visc[d].assign(N, 0.0);
+  for (std::size_t p = 0; p < N; ++p) {
+    if (m_vol[p] <= 0) continue;
+    for (int d = 0; d < 3; ++d) {
+      const Vec3 k(m_S[d][0][p], m_S[d][1][p], m_S[d][2][p]);
+      m_visc[d][p] = m_p.nu * k.squaredNorm() / m_vol[p];
+      m_visc_sum[p] += 2.0 * m_visc[d][p];
+    }
+  }
 }
 
 void BlockSolver::update_face_area_vectors() {
@@ -244,6 +259,7 @@ BlockSolver::BlockSolver(std::shared_ptr<grid::Block> block, const std::array<Fa
         }
   }
   m_iblank.assign(N, kField);
+  update_viscous_radii();
   const auto reference = m_coupling.decomposed ? m_coupling.pressure_reference : pressure_reference(n, faces);
   if (reference) m_pressure_reference = m_block.index((*reference)[0], (*reference)[1], (*reference)[2]);
   // Solved points: not on a boundary face (their values come from the condition), except across a
@@ -523,23 +539,22 @@ void BlockSolver::add_time_terms() {
 
 void BlockSolver::lusgs() {
   const grid::Dims n = m_block.dims();
-  const double beta = m_p.beta, nu = m_p.nu;
+  const double beta = m_p.beta;
   const bool unsteady = m_dt > 0;
   const double time_coef = unsteady ? (m_levels >= 2 ? 1.5 : 1.0) / m_dt : 0.0;
   const std::size_t N = m_block.size();
   // Work arrays kept between calls (allocating them every sweep cost more than the sweep); every entry
   // is overwritten below.
   std::vector<double>& rho_sum = m_work_rho_sum;
-  std::vector<double>& rho_v = m_work_rho_v;
+  const std::vector<double>& rho_v = m_visc_sum;
   auto& rho = m_work_rho;
   rho_sum.resize(N);
-  rho_v.resize(N);
   m_work_diag_p.resize(N);
   m_work_diag_u.resize(N);
   for (auto& r : rho) r.resize(N);
   auto qat = [&](std::size_t p) { return State(m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]); };
   for (std::size_t p = 0; p < N; ++p) {
-    rho_sum[p] = rho_v[p] = 0.0;
+    rho_sum[p] = 0.0;
     if (m_vol[p] <= 0) {
       for (int d = 0; d < 3; ++d) rho[d][p] = 0.0;
       continue;
@@ -548,7 +563,6 @@ void BlockSolver::lusgs() {
     for (int d = 0; d < 3; ++d) {
       const FaceMetric fm{Vec3(m_S[d][0][p], m_S[d][1][p], m_S[d][2][p]), m_kt[d][p]};
       rho[d][p] = spectral_radius(q, fm, beta);
-      rho_v[p] += 2.0 * nu * fm.k.squaredNorm() / m_vol[p];
       rho_sum[p] += rho[d][p];
     }
     // D = V/dtau + I_m V c/dt + sum(rho) (+ 2 rho_v on momentum); dtau = CFL V / sum(rho + 2 rho_v).
@@ -564,7 +578,7 @@ void BlockSolver::lusgs() {
     const Vec3 u(m_q[1][nb], m_q[2][nb], m_q[3][nb]), du(dqn[1], dqn[2], dqn[3]);
     const double kdu = k.dot(du), U = k.dot(u) + m_kt[d][nb];
     const Vec3 Adu = k * dqn[0] + U * du + u * kdu;
-    const double rs = sign * rho[d][nb], rv = sign * nu * k.squaredNorm() / m_vol[nb];
+    const double rs = sign * rho[d][nb], rv = sign * m_visc[d][nb];
     return State(0.5 * (beta * kdu + rs * dqn[0]), 0.5 * (Adu.x() + rs * du.x()) + rv * du.x(),
                  0.5 * (Adu.y() + rs * du.y()) + rv * du.y(), 0.5 * (Adu.z() + rs * du.z()) + rv * du.z());
   };
@@ -630,6 +644,7 @@ IterationStats BlockSolver::iterate() {
   if (m_coupling.sum) m_coupling.sum(sums, 5);
   if (m_coupling.max) m_coupling.max(&st.max_divergence, 1);
   for (int c = 0; c < 4; ++c) st.residual[c] = std::sqrt(sums[c] / std::max(sums[4], 1.0));
+  st.points = sums[4];
   lusgs();
   exchange_q_and_fringes();
   apply_bcs(m_t);
@@ -638,8 +653,7 @@ IterationStats BlockSolver::iterate() {
 
 IterationStats BlockSolver::measured_iteration(int it, ResidualScale& scale) {
   IterationStats s = iterate();
-  const double norm = std::sqrt(s.residual[0] * s.residual[0] / (m_p.beta * m_p.beta) + s.residual[1] * s.residual[1] +
-                                s.residual[2] * s.residual[2] + s.residual[3] * s.residual[3]);
+  const double norm = s.norm(m_p.beta);
   if (it == 1) scale = {norm, 0.0};
   // Relative to the largest norm so far: a block that starts quiet (an overset background whose first
   // residual is round-off) converges once its residual has fallen from its peak.
@@ -673,7 +687,7 @@ void BlockSolver::begin_step(double dt, double t_new) {
 void BlockSolver::begin_steady() { m_dt = 0.0; }
 
 void BlockSolver::end_step() {
-  m_qnm1 = m_qn;
+  std::swap(m_qnm1, m_qn);  // the oldest level is overwritten: swap instead of a copy
   m_qn = m_q;
   m_levels = std::min(m_levels + 1, 2);
 }

@@ -65,10 +65,13 @@ class FlowSystem {
   void initialize(const std::function<void(flow::BlockSolver&)>& set);
 
   /// One physical step of every block to t (overset: block after block in each sub-iteration, each
-  /// reading its donors' latest values), the norms combined (the largest per quantity).
+  /// reading its donors' latest values). Overset blocks converge as one system: its residual norm, every
+  /// solved point of every block in one L2, falls by flow.residual_drop from its peak and the largest
+  /// |div u| is below flow.divergence_tolerance (a quiet block's own relative residual does not hold
+  /// the step back; docs/method.md, "The fly's step").
   flow::IterationStats step(double dt, double t);
   /// Starts a steady solve; then iterate(it) is one pseudo-time iteration of every block, converged
-  /// when every block's relative residual is below `tolerance`.
+  /// when the system's relative residual is below `tolerance`.
   void begin_steady();
   flow::IterationStats iterate(int it, double tolerance);
   void check_finite(const std::string& when) const;
@@ -83,11 +86,14 @@ class FlowSystem {
   /// blocks move under fixed probes; a single block's probes follow it).
   Locator locator() const;
   bool relocate_samples() const { return m_overset; }
+  /// The overset connectivity as last rebuilt (empty for one block).
+  const overset::Connectivity& connectivity() const { return m_conn; }
 
  private:
   void decompose(const config::CaseConfig& c, const grid::Block& global, std::array<flow::FaceBc, 6> faces);
   void rebuild_connectivity(const std::string& when);
   void fill_fringe(std::size_t b, flow::BlockSolver& self) const;
+  flow::IterationStats iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak);
 
   flow::FlowParams m_p;
   bool m_overset = false;
@@ -103,6 +109,7 @@ class FlowSystem {
   overset::Connectivity m_conn;
   long m_generation = 0;  ///< counts the connectivity rebuilds
   std::vector<flow::ResidualScale> m_steady_scale;
+  double m_steady_peak = 0.0;
 };
 
 }  // namespace freeflight::app

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -90,6 +91,12 @@ struct IterationStats {
   double max_divergence = 0.0;       ///< max |div u| (the continuity residual / beta V)
   std::array<int, 3> worst{};        ///< where the divergence is largest
   bool converged = false;
+  double points = 0.0;               ///< solved points the norms are over (all ranks)
+  /// The L2 of R*/V with the continuity residual over beta: the norm relative_residual compares.
+  double norm(double beta) const {
+    return std::sqrt(residual[0] * residual[0] / (beta * beta) + residual[1] * residual[1] +
+                     residual[2] * residual[2] + residual[3] * residual[3]);
+  }
 };
 
 /// The references of a step's (or a steady solve's) residual norms: its first and its largest so far.
@@ -164,6 +171,12 @@ class BlockSolver {
     const std::size_t n = m_block.index(i, j, k);
     return {m_S[dir][0][n], m_S[dir][1][n], m_S[dir][2][n]};
   }
+  /// The residual R (p, u, v, w; not divided by the volume) of the last iteration, before its update:
+  /// what the norms measure (diagnostics).
+  const std::array<std::vector<double>, 4>& residual() const { return m_res; }
+  /// Whether point n (Block::index) is solved: not on a boundary face, and a field point.
+  bool solved(std::size_t n) const { return m_active[n] != 0 && m_iblank[n] == kField; }
+  double volume_at(std::size_t n) const { return m_vol[n]; }
   std::vector<std::int8_t>& iblank() { return m_iblank; }
   const std::vector<std::int8_t>& iblank() const { return m_iblank; }
   /// Component c (p, u, v, w) of the current (level 0) or previous (level 1) time level at the real
@@ -218,7 +231,12 @@ class BlockSolver {
   void exchange_q();
   void exchange_q_and_fringes();
   std::string nonfinite_residual_point() const;  ///< where the residual first is not finite, for messages
-  std::vector<double> m_work_rho_sum, m_work_rho_v, m_work_diag_p, m_work_diag_u;
+  std::vector<double> m_work_rho_sum, m_work_diag_p, m_work_diag_u;
+  /// nu |S_d|^2 / V per direction and point, and 2 sum_d of it: the viscous spectral radii, which change
+  /// only with the placement (update_viscous_radii).
+  std::array<std::vector<double>, 3> m_visc;
+  std::vector<double> m_visc_sum;
+  void update_viscous_radii();
   std::array<std::vector<double>, 3> m_work_rho;
   std::size_t m_pressure_reference = static_cast<std::size_t>(-1);  ///< point where p = 0 in a closed domain
 };

@@ -1,0 +1,246 @@
+// The shipped fly's flow step: seconds per step, sub-iterations, how far the residual falls and where
+// it stays. Runs N tethered steps of a flier case (default cases/drosophila/tethered.yaml, the paper's
+// grid) through the same blocks, placement and solvers as the flier run, from rest or from a snapshot
+// of a tethered run, and prints one line
+//   fly_step ranks=R points=P seconds_per_step=S subiterations_median=K residual_drop_median=D div_max_median=V
+//            peak_rss_bytes_per_point=B
+// With --diagnose it also says, after each step, which block and which kind of point hold the residual
+// (fringe receivers' neighbours, points next to a wall, the rest), where |div u| is largest, and each
+// block's relative residual / max |div u| every 10 sub-iterations.
+//   build/bin/bench_fly_step [CASE] [--steps N] [--from SNAPSHOT] [--set key=value]... [--diagnose]
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "freeflight/app/flier_coupling.hpp"
+#include "freeflight/app/grids.hpp"
+#include "freeflight/app/run_state.hpp"
+#include "freeflight/app/setup.hpp"
+#include "freeflight/config/derived.hpp"
+#include "freeflight/config/loader.hpp"
+#include "freeflight/core/error.hpp"
+#include "freeflight/core/logger.hpp"
+#include "freeflight/overset/connectivity.hpp"
+#include "freeflight/parallel/environment.hpp"
+
+using namespace freeflight;
+
+namespace {
+
+struct Options {
+  std::string case_file = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/drosophila/tethered.yaml";
+  std::string from;
+  std::vector<std::string> sets;
+  int steps = 3;
+  bool diagnose = false;
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw core::InputError("fly_step: " + a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--steps") o.steps = std::stoi(next());
+    else if (a == "--from") o.from = next();
+    else if (a == "--set") o.sets.push_back(next());
+    else if (a == "--diagnose") o.diagnose = true;
+    else if (!a.empty() && a[0] != '-') o.case_file = a;
+    else throw core::InputError("fly_step: unknown option " + a);
+  }
+  return o;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+double peak_rss_bytes() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));
+  return 0.0;
+}
+
+/// Where the residual of the last sub-iteration sits: its squared norm (R/V, continuity over beta) by
+/// block and kind of point, and the points of largest |div u|.
+void diagnose(const app::FlowSystem& f, double beta) {
+  const auto& stencil = overset::stencil();
+  std::map<std::string, double> share;
+  double total = 0.0;
+  struct Worst {
+    double div;
+    std::size_t b;
+    int i, j, k;
+    std::string kind;
+  };
+  std::vector<Worst> worst;
+  for (std::size_t b = 0; b < f.size(); ++b) {
+    const flow::BlockSolver& s = f.solver(b);
+    const grid::Block& g = f.block(b);
+    const grid::Dims n = g.dims();
+    const bool wall_block = std::find(f.solids().begin(), f.solids().end(), b) != f.solids().end();
+    for (int k = 0; k < n.nk; ++k)
+      for (int j = 0; j < n.nj; ++j)
+        for (int i = 0; i < n.ni; ++i) {
+          const std::size_t p = g.index(i, j, k);
+          if (!s.solved(p)) continue;
+          bool near_fringe = false;
+          for (const auto& o : stencil) {
+            const int a = i + o[0], c = j + o[1], e = k + o[2];
+            if (!g.contains(a, c, e)) continue;
+            if (s.iblank()[g.index(a, c, e)] == flow::kFringe) near_fringe = true;
+          }
+          const std::string kind = near_fringe ? "next_to_receiver" : (wall_block && k < 3 ? "next_to_wall" : "other");
+          const double V = s.volume_at(p);
+          const double r0 = s.residual()[0][p] / (V * beta), r1 = s.residual()[1][p] / V, r2 = s.residual()[2][p] / V,
+                       r3 = s.residual()[3][p] / V;
+          const double r = r0 * r0 + r1 * r1 + r2 * r2 + r3 * r3;
+          share[g.name() + "/" + kind] += r;
+          share[g.name() + "/points_" + kind] += 1.0;
+          total += r;
+          const double div = std::abs(r0);
+          if (worst.size() < 6 || div > worst.back().div) {
+            worst.push_back({div, b, i, j, k, kind});
+            std::sort(worst.begin(), worst.end(), [](const Worst& x, const Worst& y) { return x.div > y.div; });
+            if (worst.size() > 6) worst.pop_back();
+          }
+        }
+  }
+  for (const auto& [key, value] : share) {
+    if (key.find("/points_") != std::string::npos) continue;
+    const std::string pts = key.substr(0, key.find('/')) + "/points_" + key.substr(key.find('/') + 1);
+    std::printf("  residual share %-32s %6.2f%%  (%8.0f points)\n", key.c_str(), 100.0 * value / total, share[pts]);
+  }
+  for (const auto& w : worst) {
+    std::printf("  |div u| %.3e at block %s (%d, %d, %d) (1-based), %s\n", w.div, f.block(w.b).name().c_str(), w.i + 1,
+                w.j + 1, w.k + 1, w.kind.c_str());
+  }
+}
+
+/// One physical step as FlowSystem::step takes it (converged on the system's norm), printing each
+/// block's own relative residual and max |div u| every 10th sub-iteration (with --diagnose).
+flow::IterationStats step_blocks(app::FlowSystem& f, double dt, double t, bool print) {
+  for (std::size_t b = 0; b < f.size(); ++b) f.solver(b).begin_step(dt, t);
+  std::vector<flow::ResidualScale> scale(f.size());
+  flow::IterationStats all;
+  const int max_it = f.params().max_subiterations;
+  // The residual of the whole system: every solved point of every block in one L2 norm (continuity
+  // over beta), relative to its peak in the step: FlowSystem's convergence test.
+  std::vector<double> solved(f.size(), 0.0);
+  for (std::size_t b = 0; b < f.size(); ++b)
+    for (std::size_t p = 0; p < f.block(b).size(); ++p) solved[b] += f.solver(b).solved(p) ? 1.0 : 0.0;
+  double global_peak = 0.0;
+  const double beta = f.params().beta;
+  for (int it = 1; it <= max_it; ++it) {
+    all = flow::IterationStats{};
+    bool converged = false;
+    std::string line = fmt::format("    it {:3d}:", it);
+    double sq = 0.0, count = 0.0;
+    for (std::size_t b = 0; b < f.size(); ++b) {
+      const flow::IterationStats st = f.solver(b).subiteration(it, scale[b]);
+      const auto& r = st.residual;
+      sq += solved[b] * (r[0] * r[0] / (beta * beta) + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+      count += solved[b];
+      if (st.max_divergence > all.max_divergence) all.max_divergence = st.max_divergence;
+      line += fmt::format(" {} {:.2e}/{:.2e}", f.block(b).name(), st.relative_residual, st.max_divergence);
+    }
+    all.iterations = it;
+    const double global = std::sqrt(sq / std::max(count, 1.0));
+    global_peak = std::max(global_peak, global);
+    all.relative_residual = global / global_peak;
+    converged = all.relative_residual < f.params().residual_drop && all.max_divergence < f.params().divergence_tolerance;
+    line += fmt::format(" | system {:.2e}", all.relative_residual);
+    if (print && (it % 10 == 0 || it == 1 || converged)) std::printf("%s\n", line.c_str());
+    if (converged) break;
+  }
+  for (std::size_t b = 0; b < f.size(); ++b) f.solver(b).end_step();
+  return all;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  parallel::Environment mpi(argc, argv);
+  try {
+    const Options o = parse(argc, argv);
+    std::vector<config::Override> overrides;
+    for (const auto& s : o.sets) overrides.push_back(config::parse_override(s));
+    const config::CaseConfig c = config::load_case(config::read_case_file(o.case_file), overrides);
+    const config::Derived d = config::derive(c);
+    core::logger().set_level(spdlog::level::warn);
+    const auto blocks = app::build_grids(c, d, std::filesystem::path(o.case_file).parent_path().string());
+    app::FlowSystem f(c, blocks, app::flow_params(c.flow ? *c.flow : config::FlowConfig{}, d.reynolds));
+    const app::FlierUnits u = app::flier_units(c, d);
+    const auto pose = app::make_flier_pose(c, d);
+    const auto start = pose.global(c.time.start, app::initial_cm_frame(c));
+    std::vector<config::Attachment> attached;
+    for (const auto& b : c.grid->blocks) attached.push_back(config::attachment(b));
+    const dynamics::RigidBody body = app::make_rigid_body(c);
+    dynamics::RigidState state = app::make_initial_state(c, body);
+    const auto place = [&](double t) {
+      app::place_flier_blocks(f, pose, start, attached, t, app::cm_frame(body, state, {}, false), u);
+      f.moved("in the benchmark");
+    };
+    std::int64_t first = 0;
+    if (!o.from.empty()) {
+      const io::SnapshotReader r(o.from);
+      place(r.info().time);
+      app::read_flow_state(r, app::RunState{&f, nullptr, nullptr, nullptr});
+      first = r.info().step;
+    } else {
+      place(c.time.start);
+      const config::FlowConfig fc = c.flow ? *c.flow : config::FlowConfig{};
+      const flow::State q0(fc.initial_pressure, fc.initial_velocity[0], fc.initial_velocity[1], fc.initial_velocity[2]);
+      f.initialize([&](flow::BlockSolver& s) { s.initialize(q0, c.time.start / d.t_ref); });
+    }
+    long long points = 0;
+    for (const auto& b : blocks) points += b.dims().points();
+    std::vector<double> seconds, its, drops, divs;
+    const double beta = f.params().beta;
+    for (std::int64_t n = first + 1; n <= first + o.steps; ++n) {
+      const double t = c.time.start + static_cast<double>(n) * d.dt_case;
+      const auto t0 = std::chrono::steady_clock::now();
+      place(t);
+      const flow::IterationStats st = step_blocks(f, d.dt_flow, t / d.t_ref, o.diagnose && parallel::world_rank() == 0);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      seconds.push_back(s);
+      its.push_back(st.iterations);
+      drops.push_back(st.relative_residual);
+      divs.push_back(st.max_divergence);
+      const dynamics::Wrench w = app::flier_wrench(f, state, u);
+      if (parallel::world_rank() == 0) {
+        std::printf("step %lld t/T=%.4f: %d sub-iterations, residual %.3e of its peak, max |div u| %.3e, %.2f s; "
+                    "F = (%.6e, %.6e, %.6e) N, N_y = %.6e N m\n",
+                    static_cast<long long>(n), t / d.period, st.iterations, st.relative_residual, st.max_divergence, s,
+                    w.F_G.x(), w.F_G.y(), w.F_G.z(), w.N_B.y());
+        if (o.diagnose) diagnose(f, beta);
+      }
+    }
+    const double rss = peak_rss_bytes();
+    if (parallel::world_rank() == 0) {
+      std::printf(
+          "fly_step ranks=%d points=%lld seconds_per_step=%.4g subiterations_median=%.4g residual_drop_median=%.4g "
+          "div_max_median=%.4g peak_rss_bytes_per_point=%.1f\n",
+          parallel::world_size(), points, median(seconds), median(its), median(drops), median(divs),
+          rss / static_cast<double>(points));
+    }
+    return 0;
+  } catch (const core::Error& e) {
+    std::fprintf(stderr, "fly_step: %s\n", e.what());
+    return static_cast<int>(e.code());
+  }
+}
