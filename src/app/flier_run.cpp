@@ -65,7 +65,7 @@ class FlierRun final : public RunKind {
     m_history = series.open(
         "flow_history.csv", {"step", "t", "subiterations", "relative_residual", "res_p", "res_u", "res_v", "res_w", "max_div"},
         "freeflight flow history of a flier, t [s]; the rest non-dimensional (u_ref, c_m): subiterations, "
-        "relative_residual (largest over the blocks, relative to its peak in the step), res_* RMS of R/V "
+        "relative_residual (every block's solved points in one L2, relative to its peak in the step), res_* RMS of R/V "
         "per equation and max_div = max |div u| [u_ref/c_m] (largest over the blocks)");
     m_forces = series.open(
         "forces.csv", {"step", "t", "block", "Fx", "Fy", "Fz", "Fpx", "Fpy", "Fpz", "Nx", "Ny", "Nz"},

@@ -78,8 +78,8 @@ class FlowRun final : public RunKind {
          "max_div"},
         "freeflight flow history, non-dimensional: t [t_ref]; kinetic_energy = 1/2 sum |u|^2 V over the solved points "
         "[rho u_ref^2 L_ref^3] (overset blocks: summed over the blocks, their overlaps counted in each); subiterations "
-        "(steady: iterations); relative_residual = L2 of the residual over its largest value in the step (overset: the "
-        "largest over the blocks); res_* RMS of R/V per equation and max_div = max |div u| [u_ref/L_ref] (overset: the "
+        "(steady: iterations); relative_residual = L2 of the residual over its largest value in the step (overset: "
+        "every block's solved points in one L2); res_* RMS of R/V per equation and max_div = max |div u| [u_ref/L_ref] (overset: the "
         "largest over the blocks)");
     if (m_flow.solids().empty()) return;
     m_forces = series.open(
