@@ -10,6 +10,7 @@
 #include "freeflight/core/error.hpp"
 #include "freeflight/core/logger.hpp"
 #include "freeflight/core/signals.hpp"
+#include "freeflight/parallel/decomposition.hpp"
 #include "freeflight/parallel/environment.hpp"
 
 namespace freeflight::app {
@@ -184,6 +185,9 @@ int Loop::run(const std::string& restart) {
   }
   const double wall = core::wall_seconds() - wall0;
   log.info("done: {} steps in {:.3f} s wall{}", n, wall, details.empty() ? "" : "; " + details);
+  double peak = core::peak_resident_bytes();
+  parallel::max_all(&peak, 1);
+  if (peak > 0) log.info("peak resident memory {:.1f} MiB (the largest rank)", peak / (1024.0 * 1024.0));
   for (const auto& l : m_timers.report(wall)) log.info("{}", l);
   return 0;
 }

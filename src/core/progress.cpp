@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <string>
 
 #include "freeflight/core/text.hpp"
 
@@ -80,6 +82,19 @@ double wall_seconds() {
   static const auto start = std::chrono::steady_clock::now();
   const std::chrono::duration<double> d = std::chrono::steady_clock::now() - start;
   return d.count();
+}
+
+double peak_resident_bytes() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmHWM:", 0) != 0) continue;
+    try {
+      return 1024.0 * std::stod(line.substr(6));  // kB
+    } catch (const std::exception&) {
+      return 0.0;
+    }
+  }
+  return 0.0;
 }
 
 }  // namespace freeflight::core

@@ -80,4 +80,8 @@ class PhaseTimers {
 /// Seconds since the first call in this process (monotonic clock).
 double wall_seconds();
 
+/// The process's peak resident memory so far (bytes; VmHWM of /proc/self/status), or 0 where the
+/// system does not say.
+double peak_resident_bytes();
+
 }  // namespace freeflight::core

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <cmath>
 
 #include "freeflight/core/progress.hpp"
@@ -40,4 +42,12 @@ TEST(PhaseTimers, ReportsSharesInFirstUseOrder) {
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_EQ(lines[0], "timing phase=flow total_s=4.000 calls=2 share=50.0%");
   EXPECT_EQ(lines[1], "timing phase=dynamics total_s=1.000 calls=1 share=12.5%");
+}
+
+TEST(PeakResident, GrowsWithTouchedMemory) {
+  const double before = freeflight::core::peak_resident_bytes();
+  ASSERT_GT(before, 0.0);  // Linux says
+  std::vector<char> block(64u << 20, 1);  // 64 MiB, touched
+  const double after = freeflight::core::peak_resident_bytes();
+  EXPECT_GT(after, before + 0.9 * static_cast<double>(block.size())) << static_cast<int>(block[12345]);
 }
