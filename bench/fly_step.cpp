@@ -6,7 +6,8 @@
 //            peak_rss_bytes_per_point=B
 // With --diagnose it also says, after each step, which block and which kind of point hold the residual
 // (fringe receivers' neighbours, points next to a wall, the rest), where |div u| is largest, and each
-// block's relative residual / max |div u| every 10 sub-iterations.
+// block's relative residual / max |div u| and the system's norm (FlowSystem's convergence test) every
+// 10 sub-iterations.
 //   build/bin/bench_fly_step [CASE] [--steps N] [--from SNAPSHOT] [--set key=value]... [--diagnose]
 #include <fmt/format.h>
 
@@ -131,44 +132,15 @@ void diagnose(const app::FlowSystem& f, double beta) {
   }
 }
 
-/// One physical step as FlowSystem::step takes it (converged on the system's norm), printing each
-/// block's own relative residual and max |div u| every 10th sub-iteration (with --diagnose).
-flow::IterationStats step_blocks(app::FlowSystem& f, double dt, double t, bool print) {
-  for (std::size_t b = 0; b < f.size(); ++b) f.solver(b).begin_step(dt, t);
-  std::vector<flow::ResidualScale> scale(f.size());
-  flow::IterationStats all;
-  const int max_it = f.params().max_subiterations;
-  // The residual of the whole system: every solved point of every block in one L2 norm (continuity
-  // over beta), relative to its peak in the step: FlowSystem's convergence test.
-  std::vector<double> solved(f.size(), 0.0);
-  for (std::size_t b = 0; b < f.size(); ++b)
-    for (std::size_t p = 0; p < f.block(b).size(); ++p) solved[b] += f.solver(b).solved(p) ? 1.0 : 0.0;
-  double global_peak = 0.0;
-  const double beta = f.params().beta;
-  for (int it = 1; it <= max_it; ++it) {
-    all = flow::IterationStats{};
-    bool converged = false;
+/// Each block's own relative residual and max |div u|, and the system's norm, every 10th sub-iteration.
+app::FlowSystem::Watch printer(const app::FlowSystem& f) {
+  return [&f](int it, const std::vector<flow::IterationStats>& each, const flow::IterationStats& all) {
+    if (it % 10 != 0 && it != 1 && !all.converged) return;
     std::string line = fmt::format("    it {:3d}:", it);
-    double sq = 0.0, count = 0.0;
-    for (std::size_t b = 0; b < f.size(); ++b) {
-      const flow::IterationStats st = f.solver(b).subiteration(it, scale[b]);
-      const auto& r = st.residual;
-      sq += solved[b] * (r[0] * r[0] / (beta * beta) + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
-      count += solved[b];
-      if (st.max_divergence > all.max_divergence) all.max_divergence = st.max_divergence;
-      line += fmt::format(" {} {:.2e}/{:.2e}", f.block(b).name(), st.relative_residual, st.max_divergence);
-    }
-    all.iterations = it;
-    const double global = std::sqrt(sq / std::max(count, 1.0));
-    global_peak = std::max(global_peak, global);
-    all.relative_residual = global / global_peak;
-    converged = all.relative_residual < f.params().residual_drop && all.max_divergence < f.params().divergence_tolerance;
-    line += fmt::format(" | system {:.2e}", all.relative_residual);
-    if (print && (it % 10 == 0 || it == 1 || converged)) std::printf("%s\n", line.c_str());
-    if (converged) break;
-  }
-  for (std::size_t b = 0; b < f.size(); ++b) f.solver(b).end_step();
-  return all;
+    for (std::size_t b = 0; b < each.size(); ++b)
+      line += fmt::format(" {} {:.2e}/{:.2e}", f.block(b).name(), each[b].relative_residual, each[b].max_divergence);
+    std::printf("%s | system %.2e\n", line.c_str(), all.relative_residual);
+  };
 }
 
 }  // namespace
@@ -215,7 +187,8 @@ int main(int argc, char** argv) {
       const double t = c.time.start + static_cast<double>(n) * d.dt_case;
       const auto t0 = std::chrono::steady_clock::now();
       place(t);
-      const flow::IterationStats st = step_blocks(f, d.dt_flow, t / d.t_ref, o.diagnose && parallel::world_rank() == 0);
+      const bool print = o.diagnose && parallel::world_rank() == 0;
+      const flow::IterationStats st = f.step(d.dt_flow, t / d.t_ref, print ? printer(f) : app::FlowSystem::Watch{});
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       seconds.push_back(s);
       its.push_back(st.iterations);

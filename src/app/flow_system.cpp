@@ -101,7 +101,7 @@ FlowSystem::FlowSystem(const config::CaseConfig& c, const std::vector<grid::Bloc
     m_wall_face.push_back(wall);
   }
   if (!m_overset) {
-    decompose(c, blocks[0], fbc[0]);
+    decompose(blocks[0], fbc[0]);
     return;
   }
   if (parallel::world_size() > 1) {
@@ -123,8 +123,7 @@ FlowSystem::FlowSystem(const config::CaseConfig& c, const std::vector<grid::Bloc
 
 /// A single block cut into parts along its non-periodic directions; the parts exchange two ghost
 /// layers and their norms; LU-SGS sweeps each part with lagged halo values.
-void FlowSystem::decompose(const config::CaseConfig& c, const grid::Block& global, std::array<flow::FaceBc, 6> faces) {
-  (void)c;
+void FlowSystem::decompose(const grid::Block& global, std::array<flow::FaceBc, 6> faces) {
   auto local = std::make_shared<grid::Block>(global);
   flow::Coupling coupling;
   io::Hyperslab part;
@@ -240,11 +239,14 @@ void FlowSystem::initialize(const std::function<void(flow::BlockSolver&)>& set) 
 /// One pseudo-time iteration of every block (block after block, each reading its donors' latest values):
 /// per equation the largest RMS, the largest |div u|, and the system's norm (every solved point of every
 /// block in one L2) relative to its peak `peak` (updated).
-flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak) {
+flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak,
+                                                std::vector<flow::IterationStats>* each) {
   flow::IterationStats all;
   double sq = 0.0;
+  if (each) each->clear();
   for (std::size_t b = 0; b < m_solvers.size(); ++b) {
     const flow::IterationStats st = m_solvers[b]->subiteration(it, scale[b]);
+    if (each) each->push_back(st);
     const double n = st.norm(m_p.beta);
     sq += st.points * n * n;
     all.points += st.points;
@@ -258,15 +260,17 @@ flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::Residu
   return all;
 }
 
-flow::IterationStats FlowSystem::step(double dt, double t) {
-  if (m_solvers.size() == 1) return m_solvers[0]->step(dt, t);
+flow::IterationStats FlowSystem::step(double dt, double t, const Watch& watch) {
+  if (m_solvers.size() == 1 && !watch) return m_solvers[0]->step(dt, t);
   for (auto& s : m_solvers) s->begin_step(dt, t);
   std::vector<flow::ResidualScale> scale(m_solvers.size());
+  std::vector<flow::IterationStats> each;
   double peak = 0.0;
   flow::IterationStats all;
   for (int it = 1; it <= m_p.max_subiterations; ++it) {
-    all = iterate_blocks(it, scale, peak);
+    all = iterate_blocks(it, scale, peak, watch ? &each : nullptr);
     all.converged = all.relative_residual < m_p.residual_drop && all.max_divergence < m_p.divergence_tolerance;
+    if (watch) watch(it, each, all);
     if (all.converged) break;
   }
   for (auto& s : m_solvers) s->end_step();

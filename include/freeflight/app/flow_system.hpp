@@ -69,7 +69,9 @@ class FlowSystem {
   /// solved point of every block in one L2, falls by flow.residual_drop from its peak and the largest
   /// |div u| is below flow.divergence_tolerance (a quiet block's own relative residual does not hold
   /// the step back; docs/method.md, "The fly's step").
-  flow::IterationStats step(double dt, double t);
+  /// `watch`, when given, sees every sub-iteration: its number, each block's own stats and the system's.
+  using Watch = std::function<void(int, const std::vector<flow::IterationStats>&, const flow::IterationStats&)>;
+  flow::IterationStats step(double dt, double t, const Watch& watch = {});
   /// Starts a steady solve; then iterate(it) is one pseudo-time iteration of every block, converged
   /// when the system's relative residual is below `tolerance`.
   void begin_steady();
@@ -90,10 +92,11 @@ class FlowSystem {
   const overset::Connectivity& connectivity() const { return m_conn; }
 
  private:
-  void decompose(const config::CaseConfig& c, const grid::Block& global, std::array<flow::FaceBc, 6> faces);
+  void decompose(const grid::Block& global, std::array<flow::FaceBc, 6> faces);
   void rebuild_connectivity(const std::string& when);
   void fill_fringe(std::size_t b, flow::BlockSolver& self) const;
-  flow::IterationStats iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak);
+  flow::IterationStats iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak,
+                                      std::vector<flow::IterationStats>* each = nullptr);
 
   flow::FlowParams m_p;
   bool m_overset = false;
