@@ -90,6 +90,12 @@ void diagnose(const app::FlowSystem& f, double beta) {
   };
   std::vector<Worst> worst;
   for (std::size_t b = 0; b < f.size(); ++b) {
+    // The block's net mass imbalance (the sum of its continuity residuals, R / beta, u_ref L_ref^2)
+    // against the sum of their magnitudes: near 1, the block cannot shed a mass excess.
+    double net = 0.0, gross = 0.0;
+    for (std::size_t p = 0; p < f.block(b).size(); ++p)
+      if (f.solver(b).solved(p)) net += f.solver(b).residual()[0][p] / beta, gross += std::abs(f.solver(b).residual()[0][p]) / beta;
+    std::printf("  continuity of %-11s sum R/beta %+.3e, sum |R|/beta %.3e\n", f.block(b).name().c_str(), net, gross);
     const flow::BlockSolver& s = f.solver(b);
     const grid::Block& g = f.block(b);
     const grid::Dims n = g.dims();
@@ -105,7 +111,11 @@ void diagnose(const app::FlowSystem& f, double beta) {
             if (!g.contains(a, c, e)) continue;
             if (s.iblank()[g.index(a, c, e)] == flow::kFringe) near_fringe = true;
           }
-          const std::string kind = near_fringe ? "next_to_receiver" : (wall_block && k < 3 ? "next_to_wall" : "other");
+          // An O-grid's wall points by where along the tube they are: its two closed ends (the axis rows,
+          // the first and last three j planes) and between them.
+          const std::string end = j < 3 ? "_jmin_end" : (j >= n.nj - 3 ? "_jmax_end" : "");
+          const std::string kind =
+              near_fringe ? "next_to_receiver" : (wall_block && k < 3 ? "next_to_wall" + end : "other");
           const double V = s.volume_at(p);
           const double r0 = s.residual()[0][p] / (V * beta), r1 = s.residual()[1][p] / V, r2 = s.residual()[2][p] / V,
                        r3 = s.residual()[3][p] / V;
@@ -135,11 +145,12 @@ void diagnose(const app::FlowSystem& f, double beta) {
 /// Each block's own relative residual and max |div u|, and the system's norm, every 10th sub-iteration.
 app::FlowSystem::Watch printer(const app::FlowSystem& f) {
   return [&f](int it, const std::vector<flow::IterationStats>& each, const flow::IterationStats& all) {
-    if (it % 10 != 0 && it != 1 && !all.converged) return;
+    if (it % 10 != 0 && it != 1 && !all.converged && !f.params().newton_krylov) return;  // Newton: every step
     std::string line = fmt::format("    it {:3d}:", it);
     for (std::size_t b = 0; b < each.size(); ++b)
       line += fmt::format(" {} {:.2e}/{:.2e}", f.block(b).name(), each[b].relative_residual, each[b].max_divergence);
-    std::printf("%s | system %.2e\n", line.c_str(), all.relative_residual);
+    std::printf("%s | system %.2e (largest RMS of R/V: continuity/beta %.2e, momentum %.2e %.2e %.2e)\n", line.c_str(),
+                all.relative_residual, all.residual[0] / f.params().beta, all.residual[1], all.residual[2], all.residual[3]);
   };
 }
 
@@ -153,7 +164,7 @@ int main(int argc, char** argv) {
     for (const auto& s : o.sets) overrides.push_back(config::parse_override(s));
     const config::CaseConfig c = config::load_case(config::read_case_file(o.case_file), overrides);
     const config::Derived d = config::derive(c);
-    core::logger().set_level(spdlog::level::warn);
+    core::logger().set_level(o.diagnose ? spdlog::level::debug : spdlog::level::warn);
     const auto blocks = app::build_grids(c, d, std::filesystem::path(o.case_file).parent_path().string());
     app::FlowSystem f(c, blocks, app::flow_params(c.flow ? *c.flow : config::FlowConfig{}, d.reynolds));
     const app::FlierUnits u = app::flier_units(c, d);

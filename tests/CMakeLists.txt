@@ -39,7 +39,7 @@ freeflight_unit_test(unit_grid
   LIBS freeflight::grid)
 
 freeflight_unit_test(unit_flow
-  SOURCES unit/flow/test_flux.cpp unit/flow/test_solver.cpp
+  SOURCES unit/flow/test_flux.cpp unit/flow/test_solver.cpp unit/flow/test_krylov.cpp
   LIBS freeflight::flow)
 
 freeflight_unit_test(unit_overset
@@ -55,7 +55,7 @@ freeflight_unit_test(unit_config
   LIBS freeflight::config)
 
 freeflight_unit_test(unit_app
-  SOURCES unit/app/test_time_loop.cpp unit/app/test_flier_coupling.cpp
+  SOURCES unit/app/test_time_loop.cpp unit/app/test_flier_coupling.cpp unit/app/test_mass_correction.cpp
   LIBS freeflight::app)
 
 # The executable as a user runs it: exit codes and messages.

@@ -89,6 +89,7 @@ class FlierRun final : public RunKind {
       Timers::Scope scope(timers, "flow");
       m_stats = m_flow.step(m_d.dt_flow, t / m_d.t_ref);
       m_flow.check_finite(fmt::format("step {}", n));
+      m_cap.record(m_stats, fmt::format("step {} (t/T = {:.6g})", n, t / m_d.period));
     }
     m_wrench_before = m_wrench;
     m_wrench = flier_wrench(m_flow, m_state, m_units);
@@ -119,6 +120,7 @@ class FlierRun final : public RunKind {
     return {t / m_d.period, m_phases.of_snapshot(t, m_d.dt_case).name, m_flow.solver(0).time_levels()};
   }
   std::string finish(std::int64_t, double) override {
+    m_cap.report();
     return fmt::format("final X = [{:.9g}, {:.9g}, {:.9g}] m; timeseries: {}", m_state.x_G.x(), m_state.x_G.y(),
                        m_state.x_G.z(), (std::filesystem::path(m_c.output.directory) / "timeseries.csv").string());
   }
@@ -153,6 +155,7 @@ class FlierRun final : public RunKind {
   dynamics::RigidState m_state;
   dynamics::Wrench m_wrench, m_wrench_before;  ///< at the last two flow levels
   flow::IterationStats m_stats;
+  CapWatch m_cap{m_flow.params()};
   io::CsvWriter *m_csv = nullptr, *m_history = nullptr, *m_forces = nullptr;
 };
 

@@ -99,6 +99,7 @@ class FlowRun final : public RunKind {
     if (m_moving) place(t, fmt::format("at step {} (t = {:.6g})", n, t));
     m_stats = m_flow.step(m_d.dt_flow, t);
     m_flow.check_finite(fmt::format("step {}", n));
+    m_cap.record(m_stats, fmt::format("step {} (t = {:.6g})", n, t));
     return true;
   }
   void rows(std::int64_t n, double t) override {
@@ -128,9 +129,16 @@ class FlowRun final : public RunKind {
   std::string finish(std::int64_t n, double t) override {
     if (m_steady) {
       const flow::IterationStats& st = m_stats;
-      core::logger().info("steady: {} after {} iterations, relative residual {:.3e}, max |div u| {:.3e} at ({}, {}, {})",
-                          st.converged ? "converged" : "NOT converged (iteration limit)", st.iterations,
-                          st.relative_residual, st.max_divergence, st.worst[0] + 1, st.worst[1] + 1, st.worst[2] + 1);
+      // Not converged is a warning, not an error: the run did what it was asked and its output is what
+      // the iteration limit gave (exit 0; README, "Exit codes").
+      core::logger().log(st.converged ? spdlog::level::info : spdlog::level::warn,
+                         "steady: {} after {} iterations, relative residual {:.3e} (flow.steady_tolerance = {:.3g}), max "
+                         "|div u| {:.3e} at ({}, {}, {})",
+                         st.converged ? "converged" : "NOT converged (flow.steady_max_iterations reached)", st.iterations,
+                         st.relative_residual, m_fc.steady_tolerance, st.max_divergence, st.worst[0] + 1,
+                         st.worst[1] + 1, st.worst[2] + 1);
+    } else {
+      m_cap.report();
     }
     force_rows(n, t, false, true);
     m_probes->write(m_flow, m_steady ? 0 : n, t, false);
@@ -170,6 +178,7 @@ class FlowRun final : public RunKind {
   std::vector<std::optional<kinematics::PrescribedMotion>> m_motion;
   bool m_moving = false;
   flow::IterationStats m_stats;
+  CapWatch m_cap{m_flow.params()};
   std::unique_ptr<Probes> m_probes;
   io::CsvWriter* m_history = nullptr;
   io::CsvWriter* m_forces = nullptr;

@@ -1,4 +1,5 @@
 #include "freeflight/app/flow_system.hpp"
+
 #include "freeflight/app/snapshots.hpp"
 
 #include <fmt/format.h>
@@ -69,6 +70,10 @@ flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds) {
   p.max_subiterations = static_cast<int>(fc.max_subiterations);
   p.residual_drop = fc.residual_drop;
   p.divergence_tolerance = fc.divergence_tolerance;
+  p.newton_krylov = config::subiterations(fc) == config::SubIterations::kNewtonKrylov;
+  p.krylov_vectors = static_cast<int>(fc.krylov_vectors);
+  p.krylov_tolerance = fc.krylov_tolerance;
+  p.mass_correction = fc.mass_correction;
   switch (config::wall_pressure(fc)) {
     case config::WallPressure::kAcceleration: p.wall_pressure = flow::WallPressure::kAcceleration; break;
     case config::WallPressure::kZeroGradient: p.wall_pressure = flow::WallPressure::kZeroGradient; break;
@@ -93,6 +98,7 @@ FlowSystem::FlowSystem(const config::CaseConfig& c, const std::vector<grid::Bloc
       }
     }
     m_roles.push_back(roles);
+    m_face_types.push_back({fbc[b][0].type, fbc[b][1].type, fbc[b][2].type, fbc[b][3].type, fbc[b][4].type, fbc[b][5].type});
     const bool solid = overset::encloses_solid({&blocks[b], roles});
     if (solid) m_solids.push_back(b);
     int wall = -1;
@@ -228,6 +234,84 @@ void FlowSystem::fill_fringe(std::size_t b, flow::BlockSolver& self) const {
     self.set_point(rec.point[0], rec.point[1], rec.point[2],
                    overset::interpolate(rec.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
   }
+  apply_mass_correction(b, self);
+}
+
+/// A block with overset faces and no far-field or outlet face (walls, axes, periodic, slip and inlet faces fix
+/// the normal velocity) holds
+/// Dirichlet velocities all round: its continuity residuals sum to the net flux through its walls and
+/// overset faces, which the interpolated receivers do not conserve; the block can shed that excess only
+/// through the Roe pressure dissipation, slowly, and at a beta-dependent price (docs/method.md, "The
+/// fly's step"). The correction takes a uniform normal velocity off the receivers on its overset faces
+/// (the face plane and the two planes inside it) so that the block's continuity residuals sum to zero.
+void FlowSystem::setup_mass_correction() {
+  const std::size_t nb = m_solvers.size();
+  m_mass_faces.assign(nb, {});
+  m_mass_area.assign(nb, 0.0);
+  m_mass_delta.assign(nb, 0.0);
+  if (!m_p.mass_correction) return;
+  for (std::size_t b = 0; b < nb; ++b) {
+    bool open = false;
+    std::vector<int> faces;
+    for (int m = 0; m < 6; ++m) {
+      const flow::BcType t = m_face_types[b][m];
+      if (t == flow::BcType::kOverset) faces.push_back(m);
+      if (t == flow::BcType::kFarfield || t == flow::BcType::kOutlet) open = true;  // where mass may leave
+    }
+    if (open || faces.empty()) continue;
+    const grid::Block& g = *m_blocks[b];
+    const grid::Dims n = g.dims();
+    const int ext[3] = {n.ni, n.nj, n.nk};
+    double area = 0.0;
+    for (int face : faces) {
+      const int d = face / 2;
+      for (int k = 0; k < n.nk; ++k)
+        for (int j = 0; j < n.nj; ++j)
+          for (int i = 0; i < n.ni; ++i) {
+            const int idx[3] = {i, j, k};
+            if (idx[d] != (face % 2 ? ext[d] - 1 : 0)) continue;
+            bool seam = false;  // a periodic seam's second copy counted once
+            for (int e = 0; e < 3; ++e)
+              seam = seam || (e != d && idx[e] == ext[e] - 1 && m_face_types[b][2 * e] == flow::BcType::kPeriodic);
+            if (!seam) area += m_solvers[b]->area_vector(d, i, j, k).norm();
+          }
+    }
+    m_mass_faces[b] = faces;
+    m_mass_area[b] = area;
+  }
+}
+
+void FlowSystem::update_mass_correction() {
+  for (std::size_t b = 0; b < m_mass_faces.size(); ++b) {
+    if (m_mass_faces[b].empty()) continue;
+    const flow::BlockSolver& s = *m_solvers[b];
+    double net = 0.0;
+    for (std::size_t p = 0; p < m_blocks[b]->size(); ++p)
+      if (s.solved(p)) net += s.residual()[0][p];
+    m_mass_delta[b] += net / (m_p.beta * m_mass_area[b]);
+  }
+}
+
+void FlowSystem::apply_mass_correction(std::size_t b, flow::BlockSolver& self) const {
+  if (m_mass_faces.size() <= b || m_mass_delta[b] == 0.0) return;
+  const grid::Block& g = *m_blocks[b];
+  const grid::Dims n = g.dims();
+  const int ext[3] = {n.ni, n.nj, n.nk};
+  for (int face : m_mass_faces[b]) {
+    const int d = face / 2;
+    const double sign = face % 2 ? 1.0 : -1.0;  // the outward normal
+    for (int k = 0; k < n.nk; ++k)
+      for (int j = 0; j < n.nj; ++j)
+        for (int i = 0; i < n.ni; ++i) {
+          const int idx[3] = {i, j, k};
+          const int from_face = face % 2 ? ext[d] - 1 - idx[d] : idx[d];
+          if (from_face > 2 || self.iblank()[g.index(i, j, k)] != flow::kFringe) continue;
+          const flow::Vec3 nrm = sign * self.area_vector(d, i, j, k).normalized();
+          flow::State q = self.q(i, j, k);
+          q.segment<3>(1) -= m_mass_delta[b] * nrm;
+          self.set_point(i, j, k, q);
+        }
+  }
 }
 
 void FlowSystem::initialize(const std::function<void(flow::BlockSolver&)>& set) {
@@ -241,13 +325,40 @@ void FlowSystem::initialize(const std::function<void(flow::BlockSolver&)>& set) 
 /// block in one L2) relative to its peak `peak` (updated).
 flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak,
                                                 std::vector<flow::IterationStats>* each) {
+  std::vector<flow::IterationStats> own;
+  std::vector<flow::IterationStats>& stats = each ? *each : own;
+  stats.clear();
+  for (std::size_t b = 0; b < m_solvers.size(); ++b) stats.push_back(m_solvers[b]->subiteration(it, scale[b]));
+  return system_stats(stats, it, m_p.beta, peak);
+}
+
+void CapWatch::record(const flow::IterationStats& st, const std::string& what) {
+  ++m_steps;
+  if (st.converged) return;
+  if (m_capped++ == 0) {
+    core::logger().warn(
+        "{} ended at the sub-iteration cap (flow.max_subiterations = {}) with the residual at {:.2e} of its peak "
+        "(flow.residual_drop = {:.2g}) and max |div u| = {:.2e} (flow.divergence_tolerance = {:.2g}); its solution and "
+        "forces carry that error (docs/method.md, \"The fly's step\"); further such steps are counted in the final report",
+        what, m_p.max_subiterations, st.relative_residual, m_p.residual_drop, st.max_divergence, m_p.divergence_tolerance);
+  }
+  m_worst_residual = std::max(m_worst_residual, st.relative_residual);
+  m_worst_divergence = std::max(m_worst_divergence, st.max_divergence);
+}
+
+void CapWatch::report() const {
+  if (m_capped == 0) return;
+  core::logger().warn("{} of {} steps ended at the sub-iteration cap ({}) without reaching the tolerances: the largest "
+                      "residual left {:.2e} of its peak, the largest max |div u| {:.2e}",
+                      m_capped, m_steps, m_p.max_subiterations, m_worst_residual, m_worst_divergence);
+}
+
+flow::IterationStats system_stats(const std::vector<flow::IterationStats>& each, int it, double beta, double& peak) {
   flow::IterationStats all;
   double sq = 0.0;
-  if (each) each->clear();
-  for (std::size_t b = 0; b < m_solvers.size(); ++b) {
-    const flow::IterationStats st = m_solvers[b]->subiteration(it, scale[b]);
-    if (each) each->push_back(st);
-    const double n = st.norm(m_p.beta);
+  for (std::size_t b = 0; b < each.size(); ++b) {
+    const flow::IterationStats& st = each[b];
+    const double n = st.norm(beta);
     sq += st.points * n * n;
     all.points += st.points;
     for (int v = 0; v < 4; ++v) all.residual[v] = std::max(all.residual[v], st.residual[v]);
@@ -261,14 +372,17 @@ flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::Residu
 }
 
 flow::IterationStats FlowSystem::step(double dt, double t, const Watch& watch) {
+  if (m_p.newton_krylov) return step_newton_krylov(dt, t, watch);
   if (m_solvers.size() == 1 && !watch) return m_solvers[0]->step(dt, t);
   for (auto& s : m_solvers) s->begin_step(dt, t);
+  setup_mass_correction();  // at every step: the faces' area where the blocks are now, the correction 0
   std::vector<flow::ResidualScale> scale(m_solvers.size());
   std::vector<flow::IterationStats> each;
   double peak = 0.0;
   flow::IterationStats all;
   for (int it = 1; it <= m_p.max_subiterations; ++it) {
     all = iterate_blocks(it, scale, peak, watch ? &each : nullptr);
+    update_mass_correction();
     all.converged = all.relative_residual < m_p.residual_drop && all.max_divergence < m_p.divergence_tolerance;
     if (watch) watch(it, each, all);
     if (all.converged) break;
@@ -279,12 +393,14 @@ flow::IterationStats FlowSystem::step(double dt, double t, const Watch& watch) {
 
 void FlowSystem::begin_steady() {
   for (auto& s : m_solvers) s->begin_steady();
+  setup_mass_correction();
   m_steady_scale.assign(m_solvers.size(), {});
   m_steady_peak = 0.0;
 }
 
 flow::IterationStats FlowSystem::iterate(int it, double tolerance) {
   flow::IterationStats all = iterate_blocks(it, m_steady_scale, m_steady_peak);
+  update_mass_correction();
   all.converged = tolerance > 0 ? all.relative_residual < tolerance
                                 : all.relative_residual < m_p.residual_drop && all.max_divergence < m_p.divergence_tolerance;
   return all;

@@ -27,6 +27,9 @@ TimeMode time_mode(const CaseConfig& c) {
 Limiter limiter(const FlowConfig& f) {
   return pick<Limiter>(f.limiter, std::array<std::string_view, 3>{"none", "minmod", "van_albada"});
 }
+SubIterations subiterations(const FlowConfig& f) {
+  return pick<SubIterations>(f.subiterations, std::array<std::string_view, 2>{"lusgs", "newton_krylov"});
+}
 WallPressure wall_pressure(const FlowConfig& f) {
   return pick<WallPressure>(f.wall_pressure,
                             std::array<std::string_view, 3>{"extrapolate", "acceleration", "zero_gradient"});

@@ -57,6 +57,34 @@ void check_fluid(const CaseConfig& c, Diagnostics& d) {
   }
 }
 
+/// The number of steps that time.dt gives (before it is rounded to an integer): it must be at least one
+/// and at most kMaxSteps; time.steps, when given, is the count and has its own range.
+void check_step_count(const CaseConfig& c, Diagnostics& d) {
+  constexpr double kMaxSteps = 1e9;
+  const TimeConfig& t = c.time;
+  if (t.steps || !t.dt || !(*t.dt > 0)) return;
+  double span = 0.0;
+  std::string what;
+  if (c.case_.type == "flier") {
+    if (c.phases.empty() || !c.kinematics || !(c.kinematics->frequency > 0)) return;
+    span = static_cast<double>(c.phases.back().until_cycle) / c.kinematics->frequency - t.start;
+    what = "the phases' end";
+  } else {
+    if (!t.end || *t.end <= t.start) return;
+    span = *t.end - t.start;
+    what = "time.end";
+  }
+  const double n = span / *t.dt;
+  if (!std::isfinite(n) || n > kMaxSteps) {
+    d.error("time.dt", fmt::format("time.dt = {:.6g} makes {:.3g} steps from time.start to {}: at most {:.0e}", *t.dt, n,
+                                   what, kMaxSteps));
+  } else if (std::llround(n) < 1) {
+    d.error("time.dt", fmt::format("time.dt = {:.6g} is longer than the run ({:.6g} from time.start to {}): no step to "
+                                   "take",
+                                   *t.dt, span, what));
+  }
+}
+
 void check_time(const CaseConfig& c, Diagnostics& d) {
   const TimeConfig& t = c.time;
   const std::string& type = c.case_.type;
@@ -77,6 +105,7 @@ void check_time(const CaseConfig& c, Diagnostics& d) {
       d.error("time.end", fmt::format("time.end = {} must be after time.start = {}", *t.end, t.start));
     }
   }
+  check_step_count(c, d);
 }
 
 void check_flier(const CaseConfig& c, Diagnostics& d) {

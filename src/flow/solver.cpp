@@ -537,8 +537,7 @@ void BlockSolver::add_time_terms() {
   }
 }
 
-void BlockSolver::lusgs() {
-  const grid::Dims n = m_block.dims();
+void BlockSolver::prepare_preconditioner() {
   const double beta = m_p.beta;
   const bool unsteady = m_dt > 0;
   const double time_coef = unsteady ? (m_levels >= 2 ? 1.5 : 1.0) / m_dt : 0.0;
@@ -570,6 +569,12 @@ void BlockSolver::lusgs() {
     m_work_diag_p[p] = 1.0 / (inv_dtau + rho_sum[p]);
     m_work_diag_u[p] = 1.0 / (inv_dtau + rho_sum[p] + rho_v[p] + time_coef * m_vol[p]);
   }
+}
+
+void BlockSolver::sweeps(const std::array<std::vector<double>, 4>& rhs_in, double rhs_sign) {
+  const grid::Dims n = m_block.dims();
+  const double beta = m_p.beta;
+  const auto& rho = m_work_rho;
   auto inv_diag = [&](std::size_t p, int c) { return c == 0 ? m_work_diag_p[p] : m_work_diag_u[p]; };
   auto neighbour_term = [&](int d, std::size_t nb, double sign, const State& dqn) {
     // (A +- rho I)/2 dq at the neighbour, plus the viscous radius on the momentum components. A dq is
@@ -590,7 +595,7 @@ void BlockSolver::lusgs() {
       for (int i = 0; i < n.ni; ++i) {
         const std::size_t p = m_block.index(i, j, k);
         if (!m_active[p] || m_iblank[p] != kField) continue;
-        State rhs(-m_res[0][p], -m_res[1][p], -m_res[2][p], -m_res[3][p]);
+        State rhs(rhs_sign * rhs_in[0][p], rhs_sign * rhs_in[1][p], rhs_sign * rhs_in[2][p], rhs_sign * rhs_in[3][p]);
         for (int d = 0; d < 3; ++d) {
           const int* s = kStep[d];
           const std::size_t nb = m_block.index(i - s[0], j - s[1], k - s[2]);
@@ -614,15 +619,18 @@ void BlockSolver::lusgs() {
         }
         for (int c = 0; c < 4; ++c) m_dq[c][p] -= corr[c] * inv_diag(p, c);
       }
-  for (std::size_t p = 0; p < N; ++p) {
+}
+
+void BlockSolver::lusgs() {
+  prepare_preconditioner();
+  sweeps(m_res, -1.0);  // -1.0 * r is -r exactly: the sweeps of before, bit for bit
+  for (std::size_t p = 0; p < m_block.size(); ++p) {
     if (!m_active[p] || m_iblank[p] != kField) continue;
     for (int c = 0; c < 4; ++c) m_q[c][p] += m_dq[c][p];
   }
 }
 
-IterationStats BlockSolver::iterate() {
-  compute_residual();
-  add_time_terms();
+IterationStats BlockSolver::residual_norms() const {
   IterationStats st;
   const grid::Dims n = m_block.dims();
   double sum[4] = {0, 0, 0, 0};
@@ -645,14 +653,67 @@ IterationStats BlockSolver::iterate() {
   if (m_coupling.max) m_coupling.max(&st.max_divergence, 1);
   for (int c = 0; c < 4; ++c) st.residual[c] = std::sqrt(sums[c] / std::max(sums[4], 1.0));
   st.points = sums[4];
+  return st;
+}
+
+IterationStats BlockSolver::iterate() {
+  compute_residual();
+  add_time_terms();
+  const IterationStats st = residual_norms();
   lusgs();
   exchange_q_and_fringes();
   apply_bcs(m_t);
   return st;
 }
 
-IterationStats BlockSolver::measured_iteration(int it, ResidualScale& scale) {
-  IterationStats s = iterate();
+IterationStats BlockSolver::evaluate(int it, ResidualScale& scale) {
+  compute_residual();
+  add_time_terms();
+  return judged(it, scale, residual_norms());
+}
+
+void BlockSolver::keep_base() {
+  m_solved.clear();
+  for (std::size_t p = 0; p < m_block.size(); ++p)
+    if (solved(p)) m_solved.push_back(p);
+  m_base = m_q;
+}
+
+void BlockSolver::set_from_base(const double* dq, double eps) {
+  for (int c = 0; c < 4; ++c) std::copy(m_base[c].begin(), m_base[c].end(), m_q[c].begin());
+  if (!dq) return;
+  for (std::size_t m = 0; m < m_solved.size(); ++m)
+    for (int c = 0; c < 4; ++c) m_q[c][m_solved[m]] += eps * dq[4 * m + c];
+}
+
+void BlockSolver::refresh() {
+  exchange_q_and_fringes();
+  apply_bcs(m_t);
+}
+
+void BlockSolver::scaled_residual(double* out) const {
+  for (std::size_t m = 0; m < m_solved.size(); ++m) {
+    const std::size_t p = m_solved[m];
+    out[4 * m] = m_res[0][p] / (m_p.beta * m_vol[p]);
+    for (int c = 1; c < 4; ++c) out[4 * m + c] = m_res[c][p] / m_vol[p];
+  }
+}
+
+void BlockSolver::precondition(const double* v, double* dq) {
+  for (auto& a : m_work_rhs) a.resize(m_block.size());
+  for (std::size_t m = 0; m < m_solved.size(); ++m) {
+    const std::size_t p = m_solved[m];
+    m_work_rhs[0][p] = v[4 * m] * m_p.beta * m_vol[p];
+    for (int c = 1; c < 4; ++c) m_work_rhs[c][p] = v[4 * m + c] * m_vol[p];
+  }
+  sweeps(m_work_rhs, 1.0);
+  for (std::size_t m = 0; m < m_solved.size(); ++m)
+    for (int c = 0; c < 4; ++c) dq[4 * m + c] = m_dq[c][m_solved[m]];
+}
+
+IterationStats BlockSolver::measured_iteration(int it, ResidualScale& scale) { return judged(it, scale, iterate()); }
+
+IterationStats BlockSolver::judged(int it, ResidualScale& scale, IterationStats s) const {
   const double norm = s.norm(m_p.beta);
   if (it == 1) scale = {norm, 0.0};
   // Relative to the largest norm so far: a block that starts quiet (an overset background whose first

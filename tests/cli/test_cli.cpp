@@ -365,3 +365,48 @@ TEST(Cli, FlowRunWritesLinesAndProbesAndRefusesOutsidePoints) {
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_TRUE(contains(bad, "output.probes: point (3, 0.5, 0) lies outside the grid")) << bad.output;
 }
+
+TEST(Cli, StepsAtTheSubIterationCapAreWarnedOfOnceAndCounted) {
+  // Taylor-Green with 3 sub-iterations a step cannot reach its tolerances: one warning naming the keys
+  // at the first step, the count in the final report; with enough sub-iterations neither.
+  const fs::path out = scratch("cap");
+  const std::string tg = kCases + "validation/taylor_green.yaml --output " + out.string() +
+                         " --set 'grid.blocks[0].dims=[17,17,3]' --set time.end=0.25";
+  const Result r = run(tg + " --set flow.max_subiterations=3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r, "step 1 (t = 0.05) ended at the sub-iteration cap (flow.max_subiterations = 3)")) << r.output;
+  EXPECT_TRUE(contains(r, "5 of 5 steps ended at the sub-iteration cap (3)")) << r.output;
+  const std::size_t first = r.output.find("ended at the sub-iteration cap (flow.max_subiterations");
+  EXPECT_EQ(r.output.find("ended at the sub-iteration cap (flow.max_subiterations", first + 1), std::string::npos);
+  const Result ok = run(tg + " --set flow.max_subiterations=400");
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  EXPECT_FALSE(contains(ok, "sub-iteration cap")) << ok.output;
+  // An unconverged steady run says so at warning level (and exits 0: it did what it was asked).
+  const Result steady = run(kCases + "validation/cavity.yaml -q --output " + out.string() +
+                            " --set 'grid.blocks[0].dims=[17,17,3]' --set flow.steady_max_iterations=50");
+  EXPECT_EQ(steady.code, 0) << steady.output;
+  EXPECT_TRUE(contains(steady, "NOT converged (flow.steady_max_iterations reached)")) << steady.output;
+}
+
+TEST(Cli, AbsurdSizesAndStepCountsExit2NamingTheKey) {
+  // Values that overflowed silently before (issue 15): a dimension past 32 bits, a time step that makes
+  // more steps than a 64-bit count holds, one longer than the run.
+  const std::string tg = kCases + "validation/taylor_green.yaml --dry-run --output " + scratch("absurd").string();
+  const Result dims = run(tg + " --set 'grid.blocks[0].dims=[4294967297,2,3]'");
+  EXPECT_EQ(dims.code, 2) << dims.output;
+  EXPECT_TRUE(contains(dims, "grid.blocks[0].dims[0] = 4294967297: must be in [2, 100000]")) << dims.output;
+  const Result tiny = run(tg + " --set time.dt=1e-300");
+  EXPECT_EQ(tiny.code, 2) << tiny.output;
+  EXPECT_TRUE(contains(tiny, "time.dt = 1e-300 makes 1e+300 steps from time.start to time.end: at most 1e+09"))
+      << tiny.output;
+  const Result longer = run(tg + " --set time.dt=5");
+  EXPECT_EQ(longer.code, 2) << longer.output;
+  EXPECT_TRUE(contains(longer, "is longer than the run")) << longer.output;
+  const Result flier = run(kTethered + " --dry-run --output " + scratch("absurd_flier").string() +
+                           " --set time.steps_per_cycle=null --set time.dt=1e-300");
+  EXPECT_EQ(flier.code, 2) << flier.output;
+  EXPECT_TRUE(contains(flier, "steps from time.start to the phases' end")) << flier.output;
+  const Result steps = run(tg + " --set time.steps=99999999999");
+  EXPECT_EQ(steps.code, 2) << steps.output;
+  EXPECT_TRUE(contains(steps, "time.steps")) << steps.output;
+}

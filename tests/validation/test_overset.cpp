@@ -78,6 +78,29 @@ double first_value(const fs::path& h5, const std::string& name) {
   return at == std::string::npos ? std::nan("") : std::stod(out.substr(at + 8));
 }
 
+/// The mean of flow_history.csv's subiterations column over the steps of a run.
+double mean_subiterations(const std::string& name) {
+  const auto rows =
+      freeflight::test::read_csv_rows(fs::path(FREEFLIGHT_TEST_TMP) / "validation" / name / "flow_history.csv");
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& r : rows)
+    if (r[0] > 0) sum += r[3], ++n;
+  return n > 0 ? sum / n : 0.0;
+}
+
+// Newton-Krylov sub-iterations (GMRES, LU-SGS preconditioner) on one block: the same answer as the
+// LU-SGS sub-iterations in fewer residual evaluations to the case's tolerance (measured 94.6 against 145.4 per step).
+TEST(Overset, NewtonKrylovSolvesTheTaylorGreenStepInFewerEvaluations) {
+  const double lusgs = run_and_measure("tg_lusgs", "taylor_green.yaml", "");
+  const double nk = run_and_measure("tg_newton_krylov", "taylor_green.yaml", " --set flow.subiterations=newton_krylov");
+  const double e_lusgs = mean_subiterations("tg_lusgs"), e_nk = mean_subiterations("tg_newton_krylov");
+  std::printf("Taylor-Green sub-iterations per step: LU-SGS %.1f, Newton-Krylov %.1f (residual evaluations)\n", e_lusgs,
+              e_nk);
+  EXPECT_NEAR(nk, lusgs, 0.02 * lusgs);
+  EXPECT_LT(e_nk, 0.75 * e_lusgs);
+}
+
 TEST(Overset, TaylorGreenWithATurningPatch) {
   // The error alone cannot tell a turning patch from one left in place (1.54e-2 static): the patch's
   // corner must also have turned by Omega t = 0.5 rad about its centre (3.15, 3.15) from (2, 2).

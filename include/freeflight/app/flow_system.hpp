@@ -32,6 +32,28 @@ flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds);
 /// Where a sample point takes its value: a cell of one block (this rank's part of it) and weights.
 using Locator = std::function<std::optional<std::pair<int, overset::Donor>>(const flow::Vec3&)>;
 
+/// The steps that ended at the sub-iteration cap without reaching the tolerances: a warning at the
+/// first (naming the keys and the values reached), and their count for the final report.
+class CapWatch {
+ public:
+  explicit CapWatch(const flow::FlowParams& p) : m_p(p) {}
+  /// After step n (`what` names it in the warning, e.g. "step 12 (t/T = 0.03)").
+  void record(const flow::IterationStats& st, const std::string& what);
+  /// Logs the count at warning level when any step ended at the cap; nothing otherwise.
+  void report() const;
+  std::int64_t capped() const { return m_capped; }
+
+ private:
+  flow::FlowParams m_p;
+  std::int64_t m_steps = 0, m_capped = 0;
+  double m_worst_residual = 0.0, m_worst_divergence = 0.0;
+};
+
+/// The system's stats from each block's at iteration `it`: per equation the largest RMS, the largest
+/// |div u|, and the norm of every solved point of every block in one L2 relative to its peak in the
+/// step, `peak` (updated).
+flow::IterationStats system_stats(const std::vector<flow::IterationStats>& each, int it, double beta, double& peak);
+
 class FlowSystem {
  public:
   /// The case's blocks as solvers: one block decomposed over the ranks, or several overset blocks on
@@ -97,6 +119,8 @@ class FlowSystem {
   void fill_fringe(std::size_t b, flow::BlockSolver& self) const;
   flow::IterationStats iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak,
                                       std::vector<flow::IterationStats>* each = nullptr);
+  /// step() by Newton-Krylov sub-iterations (flow.subiterations: newton_krylov; flow_newton.cpp).
+  flow::IterationStats step_newton_krylov(double dt, double t, const Watch& watch);
 
   flow::FlowParams m_p;
   bool m_overset = false;
@@ -111,6 +135,15 @@ class FlowSystem {
   std::vector<std::array<overset::Face, 6>> m_roles;
   overset::Connectivity m_conn;
   long m_generation = 0;  ///< counts the connectivity rebuilds
+  /// Mass correction of a block enclosed by Dirichlet velocities (flow_system.cpp): its overset faces
+  /// (none: not corrected), their area, and the normal velocity taken off their receivers so that the
+  /// block's continuity residuals can sum to zero (reset at every step's start).
+  std::vector<std::vector<int>> m_mass_faces;
+  std::vector<std::array<flow::BcType, 6>> m_face_types;
+  std::vector<double> m_mass_area, m_mass_delta;
+  void setup_mass_correction();
+  void update_mass_correction();
+  void apply_mass_correction(std::size_t b, flow::BlockSolver& self) const;
   std::vector<flow::ResidualScale> m_steady_scale;
   double m_steady_peak = 0.0;
 };

@@ -67,12 +67,12 @@ struct TimeConfig {
       "`unsteady`: dual time stepping in physical time; `steady`: pseudo-time iterations only (flow cases).");
     v("dt", dt, "s", Rule::positive(),
       "Physical time step (non-dimensional in flow cases). Flier cases give either this or steps_per_cycle.");
-    v("steps_per_cycle", steps_per_cycle, "", Rule::at_least(1),
+    v("steps_per_cycle", steps_per_cycle, "", Rule::range(1, 1e7),
       "Flier cases: time steps per wingbeat cycle, dt = 1 / (f * steps_per_cycle).");
     v("start", start, "s", Rule::nonnegative(), "Physical time at the first step.");
     v("end", end, "s", Rule::positive(),
       "Physical time at which the run ends (rigid_body and flow cases; fliers end with their last phase).");
-    v("steps", steps, "", Rule::at_least(1),
+    v("steps", steps, "", Rule::range(1, 1e9),
       "Run length in time steps; when given it overrides `end` and the phases' length. Counted from `start`, "
       "also after --restart: the step the run ends at, not the number of steps after the snapshot.");
   }
@@ -88,6 +88,10 @@ struct FlowConfig {
   double muscl_kappa = 1.0 / 3.0;
   std::string limiter = "none";
   std::string wall_pressure = "extrapolate";
+  bool mass_correction = true;
+  std::string subiterations = "lusgs";
+  std::int64_t krylov_vectors = 20;
+  double krylov_tolerance = 0.05;
   std::int64_t steady_max_iterations = 20000;
   double steady_tolerance = 1.0e-8;
   std::string initial_condition = "uniform";
@@ -113,6 +117,20 @@ struct FlowConfig {
       "wall (d2p/ds2 = 0; the gradient then follows the interior momentum balance, viscous and acceleration "
       "terms included), `acceleration` = dp/dn = -a_wall . n (the paper), `zero_gradient` = dp/dn = 0. "
       "docs/method.md: extrapolate makes steady results independent of beta.");
+    v("mass_correction", mass_correction, "", Rule::any(),
+      "Overset blocks with no far-field or outlet face (an O-grid round a wall) shed the mass excess that "
+      "the interpolated receivers bring by a uniform normal velocity taken off the receivers of their overset "
+      "faces, so that their continuity residuals can sum to zero: without it their sub-iterations stall and "
+      "the converged forces depend on beta. docs/method.md, \"The fly's step\".");
+    v("subiterations", subiterations, "", Rule::one_of({"lusgs", "newton_krylov"}),
+      "How an unsteady step's sub-iterations solve its equations: `lusgs` = one LU-SGS sweep pair in local "
+      "pseudo-time per sub-iteration; `newton_krylov` = Newton steps whose linear systems GMRES solves "
+      "(Jacobian-free, the LU-SGS sweeps as preconditioner; every residual evaluation counts as a "
+      "sub-iteration). Steady mode always uses lusgs. docs/method.md, \"The fly's step\".");
+    v("krylov_vectors", krylov_vectors, "", Rule::range(1, 200),
+      "newton_krylov: GMRES vectors per Newton step (the restart length; memory: 4 doubles per point each).");
+    v("krylov_tolerance", krylov_tolerance, "", Rule::open(0.0, 1.0),
+      "newton_krylov: each Newton step's GMRES stops when the linear residual has fallen by this factor.");
     v("steady_max_iterations", steady_max_iterations, "", Rule::at_least(1),
       "Steady mode: most pseudo-time iterations.");
     v("steady_tolerance", steady_tolerance, "", Rule::positive(),
@@ -282,8 +300,8 @@ struct BlockConfig {
     v("name", name, "", Rule::name().must(), "Block name (unique).");
     v("generator", generator, "", Rule::one_of({"cartesian", "sphere", "body", "wing", "plot3d"}).must(),
       "How the block is made; the section of the same name holds its parameters.");
-    v("dims", dims, "", Rule::at_least(2).sizes(3, 3),
-      "Points in i, j, k (required except for plot3d, where the file gives them).");
+    v("dims", dims, "", Rule::range(2, 100000).sizes(3, 3),
+      "Points in i, j, k (required except for plot3d, where the file gives them); at most 100000 each.");
     v("attached_to", attached_to, "", Rule::one_of({"none", "body", "right_wing", "left_wing"}),
       "Rigid frame the block moves with (`none`: fixed in the global frame).");
     v("cartesian", cartesian, "", Rule::any(), "Parameters of the `cartesian` generator.");

@@ -9,6 +9,7 @@ namespace freeflight::config {
 enum class CaseType { kFlier, kRigidBody, kFlow };
 enum class TimeMode { kUnsteady, kSteady };
 enum class Limiter { kNone, kMinmod, kVanAlbada };
+enum class SubIterations { kLuSgs, kNewtonKrylov };
 enum class WallPressure { kExtrapolate, kAcceleration, kZeroGradient };
 enum class InitialCondition { kUniform, kTaylorGreen };
 enum class BoundaryType { kWall, kFarfield, kInlet, kOutlet, kSlip, kSymmetry, kPeriodic, kOverset, kAxis };
@@ -25,6 +26,7 @@ enum class PhaseMode { kTethered, kFree };
 CaseType case_type(const CaseConfig& c);
 TimeMode time_mode(const CaseConfig& c);
 Limiter limiter(const FlowConfig& f);
+SubIterations subiterations(const FlowConfig& f);
 WallPressure wall_pressure(const FlowConfig& f);
 InitialCondition initial_condition(const FlowConfig& f);
 BoundaryType boundary_type(const BoundaryConfig& b);

@@ -56,6 +56,13 @@ struct FlowParams {
   double residual_drop = 1e-3;
   double divergence_tolerance = 1e-4;
   WallPressure wall_pressure = WallPressure::kExtrapolate;
+  /// Newton-Krylov sub-iterations (app::FlowSystem): GMRES vectors per Newton step and its tolerance.
+  bool newton_krylov = false;
+  /// Overset blocks enclosed by Dirichlet velocities shed their mass excess through their receivers
+  /// (app::FlowSystem).
+  bool mass_correction = true;
+  int krylov_vectors = 20;
+  double krylov_tolerance = 0.05;
 };
 
 /// Point classes of the overset method (design.md): solved, blanked out, or set from a donor.
@@ -158,6 +165,28 @@ class BlockSolver {
   }
   void end_step();
 
+  // The Newton-Krylov sub-iterations (app::FlowSystem runs one GMRES over every block; docs/method.md,
+  // "The fly's step"). The unknowns are 4 per solved point (p, u, v, w), the solved points in index
+  // order as keep_base() found them; residual vectors are scaled as the norms weigh them: R / V, the
+  // continuity residual R / (beta V).
+  std::size_t unknowns() const { return 4 * m_solved.size(); }
+  /// Keeps the current state (every point) as the base of set_from_base, and lists the solved points.
+  void keep_base();
+  /// The state to base + eps dq at the solved points (dq packed; nullptr: the base) and the base's
+  /// values everywhere else; then, once every block is set, refresh() fills halos, fringes and the
+  /// boundary conditions.
+  void set_from_base(const double* dq, double eps);
+  void refresh();
+  /// The residual of the step's equations at the current state (no pseudo-time term, no update) with
+  /// its norms, judged like a sub-iteration's (throws core::DivergedError on a blow-up).
+  IterationStats evaluate(int it, ResidualScale& scale);
+  /// The last evaluated residual, scaled, packed into out[0 .. unknowns()).
+  void scaled_residual(double* out) const;
+  /// The LU-SGS sweeps as a preconditioner: prepare_preconditioner() linearises them at the current
+  /// state; precondition(v, dq) is dq = M^-1 r for the scaled residual v (r = v unscaled).
+  void prepare_preconditioner();
+  void precondition(const double* v, double* dq);
+
   /// Primitive state at a point.
   State q(int i, int j, int k) const;
   /// Sets the state at a point of the current level (fringe receivers, from Coupling::fringe).
@@ -206,7 +235,13 @@ class BlockSolver {
   /// One iteration with its norms relative to the first (`first`, set at it = 1); throws
   /// core::DivergedError on a non-finite residual or a blow-up.
   IterationStats measured_iteration(int it, ResidualScale& scale);
+  /// `s` relative to the step's peak (scale updated), with the blow-up and finiteness checks.
+  IterationStats judged(int it, ResidualScale& scale, IterationStats s) const;
+  /// RMS of R/V per equation and max |div u| over the solved points (all parts of a decomposed block).
+  IterationStats residual_norms() const;
   void lusgs();
+  /// The LU-SGS forward and backward sweeps of rhs_sign * rhs into m_dq (prepare_preconditioner first).
+  void sweeps(const std::array<std::vector<double>, 4>& rhs, double rhs_sign);
   bool active(int i, int j, int k) const { return m_active[m_block.index(i, j, k)] != 0; }
 
   std::shared_ptr<grid::Block> m_shared;
@@ -238,6 +273,8 @@ class BlockSolver {
   std::vector<double> m_visc_sum;
   void update_viscous_radii();
   std::array<std::vector<double>, 3> m_work_rho;
+  std::vector<std::size_t> m_solved;                    ///< Newton-Krylov: the solved points (keep_base)
+  std::array<std::vector<double>, 4> m_base, m_work_rhs;  ///< Newton-Krylov: the base state, a sweep's rhs
   std::size_t m_pressure_reference = static_cast<std::size_t>(-1);  ///< point where p = 0 in a closed domain
 };
 
