@@ -74,6 +74,7 @@ flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds) {
   p.krylov_vectors = static_cast<int>(fc.krylov_vectors);
   p.krylov_tolerance = fc.krylov_tolerance;
   p.mass_correction = fc.mass_correction;
+  p.lusgs_relaxation = fc.lusgs_relaxation;
   switch (config::wall_pressure(fc)) {
     case config::WallPressure::kAcceleration: p.wall_pressure = flow::WallPressure::kAcceleration; break;
     case config::WallPressure::kZeroGradient: p.wall_pressure = flow::WallPressure::kZeroGradient; break;

@@ -561,7 +561,7 @@ void BlockSolver::prepare_preconditioner() {
     const State q = qat(p);
     for (int d = 0; d < 3; ++d) {
       const FaceMetric fm{Vec3(m_S[d][0][p], m_S[d][1][p], m_S[d][2][p]), m_kt[d][p]};
-      rho[d][p] = spectral_radius(q, fm, beta);
+      rho[d][p] = m_p.lusgs_relaxation * spectral_radius(q, fm, beta);
       rho_sum[p] += rho[d][p];
     }
     // D = V/dtau + I_m V c/dt + sum(rho) (+ 2 rho_v on momentum); dtau = CFL V / sum(rho + 2 rho_v).

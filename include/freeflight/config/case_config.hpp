@@ -89,6 +89,7 @@ struct FlowConfig {
   std::string limiter = "none";
   std::string wall_pressure = "extrapolate";
   bool mass_correction = true;
+  double lusgs_relaxation = 1.0;
   std::string subiterations = "lusgs";
   std::int64_t krylov_vectors = 20;
   double krylov_tolerance = 0.05;
@@ -122,6 +123,11 @@ struct FlowConfig {
       "the interpolated receivers bring by a uniform normal velocity taken off the receivers of their overset "
       "faces, so that their continuity residuals can sum to zero: without it their sub-iterations stall and "
       "the converged forces depend on beta. docs/method.md, \"The fly's step\".");
+    v("lusgs_relaxation", lusgs_relaxation, "", Rule::range(0.5, 2.0),
+      "The factor omega on the spectral radii of the LU-SGS sweeps (A+- = (A +- omega rho I)/2 and the diagonal): "
+      "1 is the classical, diagonally dominant scheme; below 1 the sweeps converge faster but may lose stability "
+      "(the fly: 0.7 halves the residual after 50 sub-iterations, 0.5 diverged). Results at convergence do not "
+      "depend on it.");
     v("subiterations", subiterations, "", Rule::one_of({"lusgs", "newton_krylov"}),
       "How an unsteady step's sub-iterations solve its equations: `lusgs` = one LU-SGS sweep pair in local "
       "pseudo-time per sub-iteration; `newton_krylov` = Newton steps whose linear systems GMRES solves "

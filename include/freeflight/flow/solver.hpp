@@ -56,6 +56,9 @@ struct FlowParams {
   double residual_drop = 1e-3;
   double divergence_tolerance = 1e-4;
   WallPressure wall_pressure = WallPressure::kExtrapolate;
+  /// The factor on the spectral radii of the LU-SGS splitting A+- = (A +- omega rho I) / 2 and its
+  /// diagonal (1: the classical scheme, which is diagonally dominant).
+  double lusgs_relaxation = 1.0;
   /// Newton-Krylov sub-iterations (app::FlowSystem): GMRES vectors per Newton step and its tolerance.
   bool newton_krylov = false;
   /// Overset blocks enclosed by Dirichlet velocities shed their mass excess through their receivers

@@ -202,3 +202,44 @@ TEST(Solver, FreeStreamCrossesTheAxisOfASphereOGrid) {
   bad[0].type = bad[1].type = flow::BcType::kFarfield;
   EXPECT_THROW(flow::BlockSolver(b, bad, p), core::InputError);
 }
+
+// flow.lusgs_relaxation scales the spectral radii of the sweeps only: the steps converge to the same
+// state, in fewer sub-iterations below 1 (a started channel flow on the curvilinear block).
+TEST(Solver, LusgsRelaxationChangesTheRateNotTheAnswer) {
+  const grid::Block b = curvilinear(13);
+  std::array<flow::FaceBc, 6> faces;
+  faces[0].type = flow::BcType::kInlet;
+  faces[0].velocity = Vec3(1.0, 0.0, 0.0);
+  faces[1].type = flow::BcType::kOutlet;
+  faces[2].type = faces[3].type = flow::BcType::kWall;
+  faces[4].type = faces[5].type = flow::BcType::kSlip;
+  auto run = [&](double omega, int& subiterations) {
+    flow::FlowParams p;
+    p.nu = 0.05;
+    p.max_subiterations = 2000;
+    p.residual_drop = 1e-10;
+    p.divergence_tolerance = 1e-10;
+    p.lusgs_relaxation = omega;
+    flow::BlockSolver s(b, faces, p);
+    s.initialize(State(0.0, 0.0, 0.0, 0.0), 0.0);
+    subiterations = 0;
+    for (int n = 1; n <= 4; ++n) {
+      const flow::IterationStats st = s.step(0.1, 0.1 * n);
+      EXPECT_TRUE(st.converged) << "omega " << omega << " step " << n;
+      subiterations += st.iterations;
+    }
+    std::vector<State> q;
+    for (int k = 0; k < b.dims().nk; ++k)
+      for (int j = 0; j < b.dims().nj; ++j)
+        for (int i = 0; i < b.dims().ni; ++i) q.push_back(s.q(i, j, k));
+    return q;
+  };
+  int classical = 0, relaxed = 0;
+  const auto a = run(1.0, classical), c = run(0.75, relaxed);
+  double diff = 0.0;
+  for (std::size_t m = 0; m < a.size(); ++m) diff = std::max(diff, (a[m] - c[m]).cwiseAbs().maxCoeff());
+  std::printf("LU-SGS relaxation 1 / 0.75: %d / %d sub-iterations over 4 steps, largest difference %.2e\n", classical,
+              relaxed, diff);
+  EXPECT_LT(diff, 1e-7);
+  EXPECT_LT(relaxed, classical);
+}
