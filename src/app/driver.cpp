@@ -67,6 +67,15 @@ config::CaseSource read_source(const std::string& path) {
   return source;
 }
 
+/// A stop request received during start-up (every rank asks, so all stop together): logged, and the
+/// exit code 128 + its number; 0 when none came.
+int stopped_during(const char* stage) {
+  const int s = parallel::max_over_ranks(core::stop_signal());
+  if (s == 0) return 0;
+  core::logger().warn("stopped by {} during start-up ({}): nothing was run", core::signal_name(s), stage);
+  return 128 + s;
+}
+
 std::string resolved_header(const CliOptions& o) {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
@@ -123,6 +132,7 @@ int run(const CliOptions& options) {
     for (std::size_t n = 0; n < blocks.size(); ++n) log.info("  grid {}", grid::describe(blocks[n], quality[n]));
     log.info("  grid generated and checked in {:.2f} s", core::wall_seconds() - t0);
   }
+  if (const int code = stopped_during("after the grid")) return code;
   if (options.command == Command::kGrid) {
     if (!cfg.grid) {
       throw core::InputError(fmt::format("freeflight grid: the case '{}' has no grid section", options.case_file));
@@ -143,6 +153,7 @@ int run(const CliOptions& options) {
              r.info().step, r.info().time, r.info().phase.empty() ? "" : fmt::format(", phase {}", r.info().phase));
   }
 
+  if (const int code = stopped_during(options.dry_run ? "the dry run" : "after reading the case")) return code;
   if (options.dry_run) {
     log.info("dry run: the case is valid; nothing was solved");
     return 0;
@@ -155,6 +166,7 @@ int run(const CliOptions& options) {
     return export_kinematics(cfg, derived, out_dir);
   }
   const std::unique_ptr<RunKind> kind = make_run_kind(cfg, derived, blocks);
+  if (const int code = stopped_during("setting up the solvers")) return code;
   return run_time_loop(*kind, cfg, derived, out_dir, options.restart);
 }
 

@@ -17,6 +17,7 @@ extern "C" void on_stop_signal(int s) {
 void install_stop_handlers() {
   std::signal(SIGTERM, on_stop_signal);
   std::signal(SIGUSR1, on_stop_signal);
+  std::signal(SIGINT, on_stop_signal);  // Ctrl-C: the same; a second one ends the process at once
 }
 
 int stop_signal() { return g_signal; }
@@ -32,6 +33,8 @@ const char* signal_name(int s) {
       return "SIGTERM";
     case SIGUSR1:
       return "SIGUSR1";
+    case SIGINT:
+      return "SIGINT";
     default:
       return "a signal";
   }

@@ -379,3 +379,33 @@ TEST(Snapshots, TetheredFlierInTheFluidRestartsIntoFreeFlightWithItsFlow) {
   }
   EXPECT_GT(std::abs(Z - gravity_only), 1e-3 * std::abs(gravity_only));  // the fluid's force shows
 }
+
+TEST(Snapshots, CtrlCStopsLikeSigterm) {
+  // SIGINT once the run is stepping: a snapshot, the restart hint and exit 0, as for SIGTERM.
+  const fs::path cut = tmp("sigint");
+  const std::string c = case_file("validation/stokes_plate.yaml") +
+                        " -q --set time.steps=300 --set output.snapshots.every_steps=300 --set output.sample_every_steps=0";
+  const std::string log_file = (cut / "freeflight.log").string();
+  const std::string cmd = "sh -c '" + bin() + " " + c + " --output " + cut.string() +
+                          " & pid=$!; for i in $(seq 600); do grep -q \"run: unsteady\" " + log_file +
+                          " 2>/dev/null && break; sleep 0.05; done; sleep 1; kill -INT $pid; wait $pid'";
+  std::string log;
+  EXPECT_EQ(run(cmd, log), 0) << log;
+  ASSERT_NE(log.find("stopped by SIGINT"), std::string::npos) << "the run ended before the signal?\n" << log;
+  const auto at = log.find("--restart ");
+  ASSERT_NE(at, std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(log.substr(at + 10, log.find_first_of(" \n", at + 10) - at - 10))) << log;
+}
+
+TEST(Snapshots, AStopDuringStartUpOrADryRunIsHonoured) {
+  // SIGTERM while the fly's dry run generates its grids (after the log says the case was resolved):
+  // the run says so and ends with 128 + 15, nothing run; before, the dry run swallowed it (exit 0).
+  const fs::path out = tmp("sig_startup");
+  const std::string log_file = (out / "freeflight.log").string();
+  const std::string cmd = "sh -c '" + bin() + " " + case_file("drosophila/tethered.yaml") + " --dry-run --output " +
+                          out.string() + " & pid=$!; for i in $(seq 600); do grep -q \"resolved case written\" " +
+                          log_file + " 2>/dev/null && break; sleep 0.01; done; kill -TERM $pid; wait $pid'";
+  std::string log;
+  EXPECT_EQ(run(cmd, log), 128 + 15) << log;
+  EXPECT_NE(log.find("stopped by SIGTERM during start-up"), std::string::npos) << log;
+}
