@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include "freeflight/core/logger.hpp"
 #include "freeflight/version.hpp"
 
@@ -11,6 +13,27 @@ namespace freeflight::app {
 std::string version_text() { return fmt::format("freeflight {} (git {})", kVersion, kGitHash); }
 
 namespace {
+
+/// --restart takes a snapshot file: an empty name or a folder is refused, naming the folder's newest
+/// snapshot when it (or its snapshots/ folder) holds any.
+std::string restart_file(const std::string& s) {
+  namespace fs = std::filesystem;
+  if (s.empty()) return "an empty file name";
+  std::error_code ec;
+  if (!fs::is_directory(s, ec)) return "";
+  std::string newest;
+  for (const fs::path dir : {fs::path(s), fs::path(s) / "snapshots"}) {
+    if (!fs::is_directory(dir, ec)) continue;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.starts_with("snapshot_") && e.path().extension() == ".h5" && e.path().string() > newest) {
+        newest = e.path().string();
+      }
+    }
+  }
+  return fmt::format("'{}' is a folder; give a snapshot file{}", s,
+                     newest.empty() ? std::string(" (it holds none)") : fmt::format(", e.g. its newest: {}", newest));
+}
 
 /// Options shared by the run and the subcommands.
 void add_case_options(CLI::App& app, CliOptions& o) {
@@ -21,7 +44,9 @@ void add_case_options(CLI::App& app, CliOptions& o) {
                  "--set flier.inertia=[1,2,3]")
       ->type_name("KEY.PATH=VALUE")
       ->allow_extra_args(false);
-  app.add_option("--output", o.output, "Output folder (overrides output.directory)")->type_name("DIR");
+  app.add_option("--output", o.output, "Output folder (overrides output.directory)")
+      ->type_name("DIR")
+      ->check([](const std::string& s) { return s.empty() ? std::string("an empty folder name") : std::string(); });
   app.add_flag("-q,--quiet", o.quiet, "Print warnings and errors only");
   app.add_option("--log-level", o.log_level, std::string("Log level: ") + core::kLogLevels)
       ->type_name("LEVEL")
@@ -43,7 +68,7 @@ std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
   cli.add_flag("--dry-run", o.dry_run,
                "Parse and validate the case, print derived quantities and a memory estimate, write "
                "OUTPUT/case.resolved.yaml, and exit");
-  cli.add_option("--restart", o.restart, "Continue from an HDF5 snapshot")->type_name("FILE");
+  cli.add_option("--restart", o.restart, "Continue from an HDF5 snapshot")->type_name("FILE")->check(restart_file);
   cli.add_flag("--print-case-reference", o.print_case_reference,
                "Print the reference of every case key (Markdown) and exit");
   cli.set_version_flag("--version", version_text(), "Print the version and git hash, and exit");

@@ -368,6 +368,9 @@ Override parse_override(const std::string& argument) {
     throw core::InputError(fmt::format("--set '{}': expected key.path=value, e.g. --set time.steps=20", argument));
   }
   Override o{trim(argument.substr(0, eq)), argument.substr(eq + 1), argument};
+  if (trim(o.value).empty()) {
+    throw core::InputError(fmt::format("--set '{}': no value after '='; give one (null removes an optional key)", argument));
+  }
   if (split_path(o.path).empty()) {
     throw core::InputError(
         fmt::format("--set '{}': '{}' is not a key path (dotted keys, [N] for list entries)", argument, o.path));
@@ -383,7 +386,14 @@ CaseConfig load_case(const CaseSource& source, const std::vector<Override>& over
 
   YAML::Node root;
   try {
-    root = YAML::Load(source.text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(source.text);
+    if (documents.size() > 1) {
+      const YAML::Mark m = documents[1].Mark();
+      throw core::InputError(fmt::format("{}: holds {} YAML documents (the second begins at line {}): a case file is one "
+                                         "document; remove the '---' or split the file",
+                                         source.name, documents.size(), m.is_null() ? 0 : m.line + 1));
+    }
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& e) {
     const std::string where = e.mark.is_null() ? source.name
                                                : fmt::format("{}:{}:{}", source.name, e.mark.line + 1, e.mark.column + 1);

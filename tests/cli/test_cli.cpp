@@ -410,3 +410,28 @@ TEST(Cli, AbsurdSizesAndStepCountsExit2NamingTheKey) {
   EXPECT_EQ(steps.code, 2) << steps.output;
   EXPECT_TRUE(contains(steps, "time.steps")) << steps.output;
 }
+
+TEST(Cli, AmbiguousInputsAreRefusedWithExit2) {
+  // Accepted silently before (issue 15): an empty --output or --set value, a folder as --restart, a
+  // second YAML document in the case file.
+  const fs::path dir = scratch("ambiguous");
+  const std::string tg = kCases + "validation/taylor_green.yaml --dry-run";
+  const Result out = run(tg + " --output ''");
+  EXPECT_EQ(out.code, 2) << out.output;
+  EXPECT_TRUE(contains(out, "--output: an empty folder name")) << out.output;
+  const Result set = run(tg + " --output " + dir.string() + " --set time.steps=");
+  EXPECT_EQ(set.code, 2) << set.output;
+  EXPECT_TRUE(contains(set, "--set 'time.steps=': no value after '='")) << set.output;
+  fs::create_directories(dir / "snapshots");
+  { std::ofstream(dir / "snapshots" / "snapshot_00000040.h5") << "x"; }
+  const Result folder = run(tg + " --output " + dir.string() + " --restart " + dir.string());
+  EXPECT_EQ(folder.code, 2) << folder.output;
+  EXPECT_TRUE(contains(folder, "is a folder; give a snapshot file, e.g. its newest: " +
+                                   (dir / "snapshots" / "snapshot_00000040.h5").string()))
+      << folder.output;
+  const fs::path two = dir / "two.yaml";
+  { std::ofstream(two) << "case: {name: a, type: flow}\n---\ncase: {name: b, type: flow}\n"; }
+  const Result docs = run(two.string() + " --dry-run --output " + dir.string());
+  EXPECT_EQ(docs.code, 2) << docs.output;
+  EXPECT_TRUE(contains(docs, "holds 2 YAML documents (the second begins at line 3)")) << docs.output;
+}
