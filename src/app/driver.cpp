@@ -76,6 +76,22 @@ int stopped_during(const char* stage) {
   return 128 + s;
 }
 
+/// Empty when the case's memory estimate, split over the ranks, fits what this node has available for
+/// each of its ranks (or the system does not say); otherwise what is wrong, for every rank alike.
+std::string memory_shortfall(const config::Derived& d) {
+  const double per_rank = d.memory_bytes / parallel::world_size();
+  const double available = core::available_memory_bytes() / parallel::ranks_on_this_node();
+  const bool short_here = available > 0 && per_rank > available;
+  if (parallel::max_over_ranks(short_here ? 1 : 0) == 0) return "";
+  constexpr double GiB = 1024.0 * 1024.0 * 1024.0;
+  return fmt::format("the case needs about {:.1f} GiB per rank ({} points with ghosts x {} doubles over {} rank{}; "
+                     "the dry run's estimate) but {} {:.1f} GiB available per rank: use more ranks (or nodes) or "
+                     "coarser grids",
+                     per_rank / GiB, d.grid_points_with_ghosts, config::kDoublesPerPoint, parallel::world_size(),
+                     parallel::world_size() == 1 ? "" : "s", short_here ? "this node has" : "a node has only",
+                     available / GiB);
+}
+
 std::string resolved_header(const CliOptions& o) {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
@@ -123,9 +139,14 @@ int run(const CliOptions& options) {
   on_root([&] { core::write_file_atomically(resolved, resolved_header(options) + config::to_yaml(cfg)); });
   log.info("resolved case written to {}", resolved);
 
+  // What cannot fit is refused before anything is allocated; a dry run says so and skips the grid.
+  const std::string shortfall = memory_shortfall(derived);
+  if (!shortfall.empty() && !options.dry_run) throw core::InputError(shortfall);
+  if (!shortfall.empty()) log.warn("{}; the dry run does not generate the grid", shortfall);
+
   // The grid: generated and checked in every mode that has one (a bad grid is bad input, exit 2).
   std::vector<grid::Block> blocks;
-  if (cfg.grid) {
+  if (cfg.grid && shortfall.empty()) {
     const double t0 = core::wall_seconds();
     blocks = build_grids(cfg, derived, std::filesystem::path(options.case_file).parent_path().string());
     const auto quality = check_grids(cfg, derived, blocks);

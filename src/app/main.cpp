@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <exception>
+#include <new>
 
 #include "freeflight/app/cli.hpp"
 #include "freeflight/app/driver.hpp"
@@ -26,6 +27,11 @@ int main(int argc, char** argv) {
       core::logger().flush();
       fmt::print(stderr, "freeflight: error: {}\n", e.what());
     }
+  } catch (const std::bad_alloc&) {
+    // Past the start-up memory check (an estimate): report it as the input it is, not an internal error.
+    code = static_cast<int>(core::ExitCode::kBadInput);
+    fmt::print(stderr, "freeflight: error: rank {} ran out of memory: the case needs more than this machine has "
+                       "(see the memory estimate of --dry-run; use more ranks or coarser grids)\n", rank);
   } catch (const std::exception& e) {
     code = static_cast<int>(core::ExitCode::kInternal);
     fmt::print(stderr, "freeflight: internal error on rank {}: {}\n", rank, e.what());

@@ -87,7 +87,7 @@ std::vector<std::string> describe(const CaseConfig& c, const Derived& d) {
     lines.push_back(fmt::format("grid: {} blocks, {} points ({} with {} ghost layers)", c.grid->blocks.size(),
                                 d.grid_points, d.grid_points_with_ghosts, c.grid->ghost_layers));
     lines.push_back(fmt::format("memory estimate: {:.1f} MiB for the flow solver over all ranks ({} doubles per point "
-                                "incl. ghosts; an estimate, not a measurement)",
+                                "incl. ghosts, from the fly's measured peak; the final report gives the measured one)",
                                 d.memory_bytes / (1024.0 * 1024.0), kDoublesPerPoint));
   }
   return lines;

@@ -97,4 +97,17 @@ double peak_resident_bytes() {
   return 0.0;
 }
 
+double available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("MemAvailable:", 0) != 0) continue;
+    try {
+      return 1024.0 * std::stod(line.substr(13));  // kB
+    } catch (const std::exception&) {
+      return 0.0;
+    }
+  }
+  return 0.0;
+}
+
 }  // namespace freeflight::core

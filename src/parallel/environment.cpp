@@ -58,6 +58,16 @@ int max_over_ranks(int value) {
   return out;
 }
 
+int ranks_on_this_node() {
+  if (!mpi_active() || world_size() == 1) return 1;
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, world_rank(), MPI_INFO_NULL, &node);
+  int n = 1;
+  MPI_Comm_size(node, &n);
+  MPI_Comm_free(&node);
+  return n;
+}
+
 void barrier() {
   if (mpi_active() && world_size() > 1) MPI_Barrier(MPI_COMM_WORLD);
 }

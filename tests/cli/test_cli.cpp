@@ -435,3 +435,18 @@ TEST(Cli, AmbiguousInputsAreRefusedWithExit2) {
   EXPECT_EQ(docs.code, 2) << docs.output;
   EXPECT_TRUE(contains(docs, "holds 2 YAML documents (the second begins at line 3)")) << docs.output;
 }
+
+TEST(Cli, ACaseTooLargeForTheMachineIsRefusedBeforeItAllocates) {
+  // 4e9 points need about 4 TiB: a run is exit 2 naming the estimate and what is available (before,
+  // std::bad_alloc as an internal error); a dry run stays valid, warns, and does not build the grid.
+  const std::string big = kCases + "validation/taylor_green.yaml --output " + scratch("too_large").string() +
+                          " --set 'grid.blocks[0].dims=[2000,2000,1000]'";
+  const Result r = run(big);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r, "the case needs about 4085.6 GiB per rank")) << r.output;
+  EXPECT_TRUE(contains(r, "available per rank: use more ranks (or nodes) or coarser grids")) << r.output;
+  const Result dry = run(big + " --dry-run");
+  EXPECT_EQ(dry.code, 0) << dry.output;
+  EXPECT_TRUE(contains(dry, "the dry run does not generate the grid")) << dry.output;
+  EXPECT_FALSE(contains(dry, "grid generated and checked")) << dry.output;
+}

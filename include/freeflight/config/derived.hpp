@@ -35,9 +35,11 @@ struct Derived {
   double memory_bytes = 0.0;                 ///< estimate of the flow solver's memory, all ranks together
 };
 
-/// Doubles per grid point assumed by the memory estimate (coordinates, metrics, grid velocity,
-/// three solution levels, residual, update, pseudo-time step, iblank and work arrays).
-inline constexpr int kDoublesPerPoint = 48;
+/// Doubles per grid point (ghosts included) assumed by the memory estimate: coordinates, metrics, area
+/// vectors, face metrics, grid terms, three solution levels, residual, update, sweep work arrays, the
+/// overset connectivity. Measured: the shipped fly peaks at 1 291-1 341 bytes per real point (VmHWM of
+/// bench_fly_step), 1.25 real points per point with ghosts there: about 130 doubles; the estimate adds 5%.
+inline constexpr int kDoublesPerPoint = 136;
 
 /// Derives the quantities above from a case that passed validate().
 Derived derive(const CaseConfig& config);

@@ -84,4 +84,8 @@ double wall_seconds();
 /// system does not say.
 double peak_resident_bytes();
 
+/// The memory the system can give a new allocation without swapping (bytes; MemAvailable of
+/// /proc/meminfo), or 0 where the system does not say.
+double available_memory_bytes();
+
 }  // namespace freeflight::core

@@ -25,6 +25,9 @@ std::string broadcast_from_root(const std::string& text);
 /// The largest of every rank's `value`: lets all ranks agree on an error code.
 int max_over_ranks(int value);
 
+/// The number of ranks on this rank's node (those that share its memory); 1 before MPI is initialised.
+int ranks_on_this_node();
+
 /// Waits for every rank.
 void barrier();
 
