@@ -46,6 +46,11 @@ kinematics:
 time:
   steps_per_cycle: 400
 
+flow:                           # the sub-iterations (docs/method.md, "The fly's step"; measured on this grid)
+  max_subiterations: 70         # with 0.7 below: F_x, F_z within 0.62% (RMS) of a 300-sub-iteration reference
+  lusgs_relaxation: 0.7         # over 40 steps (1.1% at 50, 2.1% at 50 with 1.0); the sweeps' radii x 0.7
+  divergence_tolerance: 1.0e-3  # a step ends early only at residual_drop 1e-3 and max |div u| <= 1e-3 u_ref/c_m
+
 dynamics:
   aerodynamics: cfd
   substeps: 10                  # RK4 sub-steps per flow step
