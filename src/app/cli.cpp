@@ -22,7 +22,7 @@ std::string restart_file(const std::string& s) {
   std::error_code ec;
   if (!fs::is_directory(s, ec)) return "";
   std::string newest;
-  for (const fs::path dir : {fs::path(s), fs::path(s) / "snapshots"}) {
+  for (const fs::path& dir : {fs::path(s), fs::path(s) / "snapshots"}) {
     if (!fs::is_directory(dir, ec)) continue;
     for (const auto& e : fs::directory_iterator(dir, ec)) {
       const std::string name = e.path().filename().string();

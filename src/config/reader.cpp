@@ -362,6 +362,28 @@ std::string join_path(const std::vector<std::string>& parts) {
 
 }  // namespace
 
+/// The 1-based line of a document start marker ('---' at column 0) that follows content, i.e. where a
+/// second document begins; 0 when there is none. A text scan, linear in the size: yaml-cpp's LoadAll
+/// can take unbounded time on hostile input (the fuzzer found one).
+static int second_document_line(const std::string& text) {
+  bool content = false;
+  int line_no = 0;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::string_view line(text.data() + at, end - at);
+    ++line_no;
+    const bool marker = line.starts_with("---") &&
+                        (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+    if (marker && content) return line_no;
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (!marker && first != std::string_view::npos && line[first] != '#' && !(first == 0 && line[0] == '%')) content = true;
+    if (end == text.size()) break;
+    at = end + 1;
+  }
+  return 0;
+}
+
 Override parse_override(const std::string& argument) {
   const auto eq = argument.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -386,18 +408,16 @@ CaseConfig load_case(const CaseSource& source, const std::vector<Override>& over
 
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(source.text);
-    if (documents.size() > 1) {
-      const YAML::Mark m = documents[1].Mark();
-      throw core::InputError(fmt::format("{}: holds {} YAML documents (the second begins at line {}): a case file is one "
-                                         "document; remove the '---' or split the file",
-                                         source.name, documents.size(), m.is_null() ? 0 : m.line + 1));
-    }
-    if (!documents.empty()) root = documents.front();
+    root = YAML::Load(source.text);
   } catch (const YAML::Exception& e) {
     const std::string where = e.mark.is_null() ? source.name
                                                : fmt::format("{}:{}:{}", source.name, e.mark.line + 1, e.mark.column + 1);
     throw core::InputError(fmt::format("{}: not valid YAML: {}", where, e.msg));
+  }
+  if (const int line = second_document_line(source.text)) {
+    throw core::InputError(fmt::format("{}:{}: a second YAML document begins here: a case file is one document; "
+                                       "remove the '---' or split the file",
+                                       source.name, line));
   }
   if (root.IsNull()) {
     if (overrides.empty()) throw core::InputError(fmt::format("{}: the case file is empty", source.name));

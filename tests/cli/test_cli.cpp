@@ -433,7 +433,7 @@ TEST(Cli, AmbiguousInputsAreRefusedWithExit2) {
   { std::ofstream(two) << "case: {name: a, type: flow}\n---\ncase: {name: b, type: flow}\n"; }
   const Result docs = run(two.string() + " --dry-run --output " + dir.string());
   EXPECT_EQ(docs.code, 2) << docs.output;
-  EXPECT_TRUE(contains(docs, "holds 2 YAML documents (the second begins at line 3)")) << docs.output;
+  EXPECT_TRUE(contains(docs, "two.yaml:2: a second YAML document begins here")) << docs.output;
 }
 
 TEST(Cli, ACaseTooLargeForTheMachineIsRefusedBeforeItAllocates) {
