@@ -59,10 +59,11 @@ std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
   CLI::App cli{
       "freeflight: 6-DOF free-flight simulation of insect flapping flight (overset pseudo-compressibility "
       "Navier-Stokes coupled to quaternion rigid-body dynamics).\n\n"
-      "Usage: mpirun -n N freeflight CASE.yaml [options]\n"
-      "       freeflight kinematics CASE.yaml [options]   (wing kinematics to OUTPUT/kinematics.csv)\n"
-      "       freeflight grid CASE.yaml [options]         (grid blocks to OUTPUT/grid.xmf for ParaView)\n"
-      "Exit codes: 0 done, 1 internal error, 2 bad input, 3 diverged, 4 I/O failure.",
+      "Typical use: mpirun -n N freeflight CASE.yaml [options]\n"
+      "             freeflight kinematics CASE.yaml [options]   (wing kinematics to OUTPUT/kinematics.csv)\n"
+      "             freeflight grid CASE.yaml [options]         (grid blocks to OUTPUT/grid.xmf for ParaView)\n"
+      "Exit codes: 0 done (also after a stop by SIGTERM, SIGUSR1 or Ctrl-C, with a snapshot), 1 internal error, "
+      "2 bad input, 3 diverged, 4 I/O failure, 128 + N stopped by signal N before the run began.",
       "freeflight"};
   add_case_options(cli, o);
   cli.add_flag("--dry-run", o.dry_run,

@@ -450,3 +450,12 @@ TEST(Cli, ACaseTooLargeForTheMachineIsRefusedBeforeItAllocates) {
   EXPECT_TRUE(contains(dry, "the dry run does not generate the grid")) << dry.output;
   EXPECT_FALSE(contains(dry, "grid generated and checked")) << dry.output;
 }
+
+TEST(Cli, HelpHasOneUsageBlock) {
+  const Result r = run("--help");
+  EXPECT_EQ(r.code, 0) << r.output;
+  const std::size_t first = r.output.find("Usage:");
+  ASSERT_NE(first, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Usage:", first + 1), std::string::npos) << r.output;
+  EXPECT_TRUE(contains(r, "128 + N stopped by signal N")) << r.output;
+}
