@@ -126,6 +126,10 @@ FlowSystem::FlowSystem(const config::CaseConfig& c, const std::vector<grid::Bloc
     part.global = part.count = {gn.ni, gn.nj, gn.nk};
     m_parts.push_back(part);
   }
+  if (p.newton_krylov && p.mass_correction) {
+    core::logger().warn("flow.subiterations = newton_krylov runs these overset blocks without flow.mass_correction (the "
+                        "two are not combined yet; docs/method.md, \"The fly's step\"): their sub-iterations may stall");
+  }
 }
 
 /// A single block cut into parts along its non-periodic directions; the parts exchange two ghost
