@@ -4,10 +4,12 @@
 // of a tethered run, and prints one line
 //   fly_step ranks=R points=P seconds_per_step=S subiterations_median=K residual_drop_median=D div_max_median=V
 //            peak_rss_bytes_per_point=B
-// With --diagnose it also says, after each step, which block and which kind of point hold the residual
-// (fringe receivers' neighbours, points next to a wall, the rest), where |div u| is largest, and each
-// block's relative residual / max |div u| and the system's norm (FlowSystem's convergence test) every
-// 10 sub-iterations.
+// With --diagnose it also says, after each step, each block's net continuity residual against the sum of
+// its magnitudes (one sign throughout: a mass excess the block cannot shed), which block and which kind
+// of point hold the residual (fringe receivers' neighbours, points next to a wall — an O-grid's two tube
+// ends apart — the rest), where |div u| is largest, and each block's relative residual / max |div u| and
+// the system's norm with its per-equation RMS every 10 sub-iterations (every Newton step with
+// newton_krylov); the debug log shows each Newton step's GMRES.
 //   build/bin/bench_fly_step [CASE] [--steps N] [--from SNAPSHOT] [--set key=value]... [--diagnose]
 #include <fmt/format.h>
 
