@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -30,13 +31,17 @@ CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns, 
 namespace {
 
 /// The data rows of a CSV file written by CsvWriter with these columns whose first field is at most
-/// `last_step`; nothing when the file is missing or its header differs.
-std::optional<std::string> rows_up_to(const std::string& path, const std::string& header, long long last_step) {
+/// `last_step`; nothing when the file is missing or its header differs. A row cut short by a kill (fewer
+/// fields, or a last line without its newline) is dropped, whatever its step.
+std::optional<std::string> rows_up_to(const std::string& path, const std::string& header, long long last_step,
+                                      std::size_t columns) {
   std::ifstream in(path);
   if (!in) return std::nullopt;
   std::string line, kept;
   bool seen_header = false;
   while (std::getline(in, line)) {
+    if (in.eof()) break;  // the last line had no newline: cut short
+    if (seen_header && static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1 != columns) continue;
     if (line.empty() || line[0] == '#') continue;
     if (!seen_header) {
       if (line != header) return std::nullopt;
@@ -60,8 +65,8 @@ CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns, 
                      long long last_step, const std::string& earlier)
     : m_path(path), m_columns(columns.size()) {
   const std::string header = fmt::format("{}", fmt::join(columns, ","));
-  auto kept = rows_up_to(path, header, last_step);
-  if (!kept && !earlier.empty()) kept = rows_up_to(earlier, header, last_step);
+  auto kept = rows_up_to(path, header, last_step, m_columns);
+  if (!kept && !earlier.empty()) kept = rows_up_to(earlier, header, last_step, m_columns);
   core::write_file_atomically(path, fmt::format("# {}\n{}\n{}", units_comment, header, kept.value_or("")));
   m_file = std::fopen(path.c_str(), "a");
   if (!m_file) throw core::IoError(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));
