@@ -22,6 +22,26 @@ namespace fs = std::filesystem;
 SnapshotSeries::SnapshotSeries(std::string out_dir, std::int64_t keep)
     : m_dir((fs::path(out_dir) / "snapshots").string()), m_out(std::move(out_dir)), m_keep(keep) {}
 
+std::vector<std::string> SnapshotSeries::remove_stale_temporaries() const {
+  std::vector<std::string> removed;
+  if (parallel::world_rank() != 0) return removed;
+  for (const std::string& dir : {m_out, m_dir}) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (!e.is_regular_file(ec)) continue;
+      const std::string name = e.path().filename().string();
+      const auto at = name.rfind(".tmp");
+      if (at == std::string::npos) continue;
+      const std::string rest = name.substr(at + 4);  // "" or ".PID"
+      const bool pid = rest.size() > 1 && rest[0] == '.' &&
+                       rest.find_first_not_of("0123456789", 1) == std::string::npos;
+      if (!rest.empty() && !pid) continue;
+      if (fs::remove(e.path(), ec)) removed.push_back(e.path().string());
+    }
+  }
+  return removed;
+}
+
 std::string SnapshotSeries::path(std::int64_t step) const {
   if (parallel::world_rank() == 0) core::ensure_directory(m_dir);
   parallel::barrier();

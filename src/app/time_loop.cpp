@@ -152,6 +152,7 @@ void Loop::line(std::int64_t n, double t, double wall0) const {
 
 int Loop::run(const std::string& restart) {
   auto& log = core::logger();
+  for (const auto& f : m_series.remove_stale_temporaries()) log.warn("removed {}, left half-written by an interrupted run", f);
   const std::int64_t first = begin(restart);
   log.info("{}", m_kind.banner());
   if (first > 0) log.info("continuing from step {} to step {}", first, m_clock.steps);

@@ -409,3 +409,22 @@ TEST(Snapshots, AStopDuringStartUpOrADryRunIsHonoured) {
   EXPECT_EQ(run(cmd, log), 128 + 15) << log;
   EXPECT_NE(log.find("stopped by SIGTERM during start-up"), std::string::npos) << log;
 }
+
+TEST(Snapshots, HalfWrittenFilesOfAKilledRunAreRemovedAtTheNextStart) {
+  // What a kill -9 leaves (issue 15): a snapshot's .tmp, an XDMF's .tmp.PID; other files stay.
+  const fs::path out = tmp("stale_tmp");
+  fs::create_directories(out / "snapshots");
+  for (const fs::path& f : {out / "snapshots" / "snapshot_00000040.h5.tmp", out / "snapshots.xmf.tmp.4242",
+                            out / "notes.tmp.txt"}) {
+    std::ofstream(f) << "x";
+  }
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + case_file("validation/stokes_plate.yaml") + " --set time.steps=2 --output " + out.string(),
+                log),
+            0)
+      << log;
+  EXPECT_FALSE(fs::exists(out / "snapshots" / "snapshot_00000040.h5.tmp"));
+  EXPECT_FALSE(fs::exists(out / "snapshots.xmf.tmp.4242"));
+  EXPECT_TRUE(fs::exists(out / "notes.tmp.txt"));
+  EXPECT_NE(log.find("snapshot_00000040.h5.tmp, left half-written by an interrupted run"), std::string::npos) << log;
+}

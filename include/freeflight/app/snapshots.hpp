@@ -24,6 +24,10 @@ class SnapshotSeries {
   /// and the removal of the oldest beyond `keep`.
   void add(std::int64_t step, double time, const std::vector<io::XdmfBlock>& blocks);
   const std::string& out_dir() const { return m_out; }
+  /// Removes what an interrupted run left half-written in the output folder and its snapshots/ (files
+  /// named *.tmp or *.tmp.PID: a snapshot, XDMF or CSV being replaced when the run was killed); rank 0
+  /// only, before the run writes anything. Returns their names.
+  std::vector<std::string> remove_stale_temporaries() const;
 
  private:
   std::string m_dir, m_out;
