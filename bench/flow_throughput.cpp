@@ -1,16 +1,24 @@
 // Throughput of the flow solver: point-sub-iterations per second on a 64^3 curvilinear block with all
 // terms on (Roe + MUSCL, viscous with cross derivatives, BDF2, LU-SGS), and a baseline in the same
 // run: a plain 7-point stencil sweep over arrays of the same size (what the memory system allows).
-//   mpiexec -n N build/bin/bench_flow_throughput [points_per_side=64] [subiterations=10]
-// prints, for its own rank count N (the block split as in a decomposed run),
-//   flow_throughput ranks=N points=P point_subiterations_per_second_per_core=X
+//   mpiexec -n N build/bin/bench_flow_throughput [points_per_side=64] [subiterations=40] [runs=3] [--dump FILE]
+// Each run is 2 BDF2 steps of `subiterations` sub-iterations (about 10 s per run at 64^3 on one core of
+// this machine in 2026); the runs continue one another on the same solver. It prints, for its own rank
+// count N (the block split as in a decomposed run), each run's rate, then
+//   flow_throughput ranks=N points=P point_subiterations_per_second_per_core=X min=A max=B runs=R
+// with X the median over the runs. --dump writes the final state (p, u, v, w at the real points of
+// rank 0's part, i fastest, as raw doubles) to FILE, to compare two builds' results to round-off.
 // bench/flow_throughput.sh runs it at 1 and 2 ranks and prints the parallel efficiency.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "freeflight/flow/solver.hpp"
 #include "freeflight/parallel/decomposition.hpp"
@@ -35,13 +43,52 @@ grid::Block wavy_block(int n) {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+/// The 7-point stencil baseline: point-sweeps per second over four arrays of the block's size.
+double baseline_rate(const grid::Block& b, int sweeps) {
+  const std::size_t N = b.size();
+  std::vector<double> a[4], out(N, 0.0);
+  for (auto& v : a) v.assign(N, 1.0);
+  const std::size_t ei = b.ext_i(), eij = ei * b.ext_j();
+  const auto t0 = std::chrono::steady_clock::now();
+  double sink = 0.0;
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    for (int c = 0; c < 4; ++c) {
+      const auto& v = a[c];
+      for (std::size_t m = eij + ei + 1; m + eij + ei + 1 < N; ++m) {
+        out[m] = v[m - 1] + v[m + 1] + v[m - ei] + v[m + ei] + v[m - eij] + v[m + eij] - 6.0 * v[m];
+      }
+      sink += out[N / 2];
+    }
+  }
+  const double s = seconds_since(t0);
+  if (sink == 0.123) std::printf("!\n");  // keeps the loop
+  return static_cast<double>(b.dims().points()) * sweeps / s;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   parallel::Environment mpi(argc, argv);
   const int ranks = parallel::world_size(), rank = parallel::world_rank();
-  const int n = argc > 1 ? std::atoi(argv[1]) : 64;
-  const int subits = argc > 2 ? std::atoi(argv[2]) : 10;
+  std::vector<int> numbers;
+  std::string dump;
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--dump") == 0 && a + 1 < argc) dump = argv[++a];
+    else numbers.push_back(std::atoi(argv[a]));
+  }
+  const int n = numbers.size() > 0 ? numbers[0] : 64;
+  const int subits = numbers.size() > 1 ? numbers[1] : 40;
+  const int runs = numbers.size() > 2 ? numbers[2] : 3;
+  if (n < 8 || subits < 1 || runs < 1) {
+    std::fprintf(stderr, "usage: bench_flow_throughput [points_per_side>=8] [subiterations>=1] [runs>=1] [--dump FILE]\n");
+    return 2;
+  }
   const unsigned cores = std::thread::hardware_concurrency();
   const grid::Block global = wavy_block(n);
   std::array<flow::FaceBc, 6> faces;
@@ -73,40 +120,40 @@ int main(int argc, char** argv) {
       },
       0.0);
   s.step(0.01, 0.01);  // warm-up step (first-touch of all arrays), BDF1
-  auto t0 = std::chrono::steady_clock::now();
-  const int steps = 2;
-  for (int k = 0; k < steps; ++k) s.step(0.01, 0.02 + 0.01 * k);  // BDF2 steps
-  const double solver_s = seconds_since(t0);
-  double slowest = solver_s;
-  parallel::max_all(&slowest, 1);
   const double points = static_cast<double>(global.dims().points());
-  const double rate = points * subits * steps / slowest / ranks;  // per core
-
-  // Baseline: a 7-point stencil over four arrays of the block's extended size, same number of sweeps.
-  const std::size_t N = b.size();
-  std::vector<double> a[4], out(N, 0.0);
-  for (auto& v : a) v.assign(N, 1.0);
-  const int ei = b.ext_i(), ej = b.ext_j();
-  t0 = std::chrono::steady_clock::now();
-  double sink = 0.0;
-  for (int sweep = 0; sweep < subits * steps; ++sweep) {
-    for (int c = 0; c < 4; ++c) {
-      const auto& v = a[c];
-      for (std::size_t m = static_cast<std::size_t>(ei * ej + ei + 1); m + ei * ej + ei + 1 < N; ++m) {
-        out[m] = v[m - 1] + v[m + 1] + v[m - ei] + v[m + ei] + v[m - ei * ej] + v[m + ei * ej] - 6.0 * v[m];
-      }
-      sink += out[N / 2];
-    }
+  const int steps = 2;
+  std::vector<double> rates, seconds;
+  double t_new = 0.01;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < steps; ++k) s.step(0.01, t_new += 0.01);  // BDF2 steps
+    double slowest = seconds_since(t0);
+    parallel::max_all(&slowest, 1);
+    seconds.push_back(slowest);
+    rates.push_back(points * subits * steps / slowest / ranks);  // per core
   }
-  const double base_s = seconds_since(t0);
-  const double base_rate = static_cast<double>(b.dims().points()) * subits * steps / base_s;
+  const double base = baseline_rate(b, subits * steps);
+  if (!dump.empty() && rank == 0) {
+    std::FILE* f = std::fopen(dump.c_str(), "wb");
+    for (int c = 0; c < 4 && f; ++c) {
+      const auto v = s.real_values(0, c);
+      std::fwrite(v.data(), sizeof(double), v.size(), f);
+    }
+    if (f) std::fclose(f);
+  }
   if (rank != 0) return 0;
-  std::printf("machine: %u cores (hardware threads); block %dx%dx%d = %.0f points; %d BDF2 steps x %d sub-iterations\n",
-              cores, n, n, n, points, steps, subits);
-  std::printf("solver on %d rank%s: %.3f s (slowest rank), %.3e point-sub-iterations/s per core\n", ranks,
-              ranks == 1 ? "" : "s", slowest, rate);
-  std::printf("baseline 7-point stencil on 4 arrays: %.3f s, %.3e point-sweeps/s (solver is %.1fx slower)%s\n", base_s,
-              base_rate, base_rate / rate, sink == 0.123 ? "!" : "");
-  std::printf("flow_throughput ranks=%d points=%.0f point_subiterations_per_second_per_core=%.6g\n", ranks, points, rate);
+  const double med = median(rates);
+  std::printf("machine: %u cores (hardware threads); block %dx%dx%d = %.0f points; %d runs of %d BDF2 steps x %d "
+              "sub-iterations\n",
+              cores, n, n, n, points, runs, steps, subits);
+  for (int r = 0; r < runs; ++r)
+    std::printf("run %d on %d rank%s: %.3f s (slowest rank), %.3e point-sub-iterations/s per core\n", r + 1, ranks,
+                ranks == 1 ? "" : "s", seconds[r], rates[r]);
+  std::printf("baseline 7-point stencil on 4 arrays (rank 0's part): %.3e point-sweeps/s (solver's median is %.1fx "
+              "slower)\n",
+              base, base / med);
+  std::printf("flow_throughput ranks=%d points=%.0f point_subiterations_per_second_per_core=%.6g min=%.6g max=%.6g runs=%d\n",
+              ranks, points, med, *std::min_element(rates.begin(), rates.end()),
+              *std::max_element(rates.begin(), rates.end()), runs);
   return 0;
 }

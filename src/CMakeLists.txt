@@ -39,7 +39,7 @@ freeflight_module(grid
   DEPS freeflight::core freeflight::kinematics)
 
 freeflight_module(flow
-  SOURCES flow/flux.cpp flow/solver.cpp flow/initial_fields.cpp flow/krylov.cpp
+  SOURCES flow/flux.cpp flow/solver.cpp flow/residual.cpp flow/lusgs.cpp flow/initial_fields.cpp flow/krylov.cpp
   DEPS freeflight::core freeflight::grid)
 
 freeflight_module(overset
@@ -67,3 +67,12 @@ add_executable(freeflight app/main.cpp)
 target_link_libraries(freeflight PRIVATE freeflight::app freeflight::parallel freeflight::core)
 set_target_properties(freeflight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS freeflight RUNTIME DESTINATION bin)
+
+# The flow kernels' loops vectorise only when sqrt needs no errno and selects may be computed on both
+# sides (no floating-point traps are used; results are unchanged: sqrt of a
+# negative number is NaN either way). FREEFLIGHT_NATIVE adds -march=native (a build for this machine only).
+target_compile_options(freeflight_flow PRIVATE -fno-math-errno -fno-trapping-math)
+option(FREEFLIGHT_NATIVE "Build the flow kernels for this machine's instruction set (-march=native; not portable)" OFF)
+if(FREEFLIGHT_NATIVE)
+  target_compile_options(freeflight_flow PRIVATE -march=native)
+endif()

@@ -2,12 +2,13 @@
 
 #include <cmath>
 
+#include "kernels.hpp"
+
 namespace freeflight::flow {
 
 State inviscid_flux(const State& q, const FaceMetric& m, double beta) {
-  const Vec3 u(q[1], q[2], q[3]);
-  const double theta = m.k.dot(u), U = theta + m.kt;
-  return State(beta * theta, u.x() * U + m.k.x() * q[0], u.y() * U + m.k.y() * q[0], u.z() * U + m.k.z() * q[0]);
+  const kernels::Q f = kernels::inviscid_flux({q[0], q[1], q[2], q[3]}, m.k.x(), m.k.y(), m.k.z(), m.kt, beta);
+  return State(f.p, f.u, f.v, f.w);
 }
 
 Jacobian flux_jacobian(const State& q, const FaceMetric& m, double beta) {
@@ -23,33 +24,19 @@ Jacobian flux_jacobian(const State& q, const FaceMetric& m, double beta) {
 }
 
 double spectral_radius(const State& q, const FaceMetric& m, double beta) {
-  const double U = m.k.dot(Vec3(q[1], q[2], q[3])) + m.kt;
-  const double mid = U - 0.5 * m.kt;
-  return std::abs(mid) + std::sqrt(mid * mid + beta * m.k.squaredNorm());
+  return kernels::spectral_radius(q[1], q[2], q[3], m.k.x(), m.k.y(), m.k.z(), m.kt, beta);
 }
 
 State roe_dissipation(const State& qb, const FaceMetric& m, double beta, const State& dq) {
-  const Vec3 u(qb[1], qb[2], qb[3]);
-  const double theta = m.k.dot(u), U = theta + m.kt, k2 = m.k.squaredNorm();
-  const double mid = U - 0.5 * m.kt, c = std::sqrt(mid * mid + beta * k2);
-  // Acoustic right/left eigenvectors (method.md A.2; left ones derived from l A = lambda l):
-  // r = (beta (lambda - U), beta k + u lambda), l = (|k|^2 / lambda, k).
-  State out = std::abs(U) * dq;  // the vortical part, corrected below by removing the acoustic projection
-  for (double lambda : {mid + c, mid - c}) {
-    State r;
-    r << beta * (lambda - U), beta * m.k.x() + u.x() * lambda, beta * m.k.y() + u.y() * lambda,
-        beta * m.k.z() + u.z() * lambda;
-    const double l0 = k2 / lambda;
-    const double lr = l0 * r[0] + m.k.dot(r.tail<3>());
-    const double ldq = l0 * dq[0] + m.k.dot(dq.tail<3>());
-    out += (std::abs(lambda) - std::abs(U)) * (ldq / lr) * r;
-  }
-  return out;
+  const kernels::Q d = kernels::roe_dissipation({qb[0], qb[1], qb[2], qb[3]}, m.k.x(), m.k.y(), m.k.z(), m.kt, beta,
+                                                {dq[0], dq[1], dq[2], dq[3]});
+  return State(d.p, d.u, d.v, d.w);
 }
 
 State roe_flux(const State& qL, const State& qR, const FaceMetric& m, double beta) {
-  const State qb = 0.5 * (qL + qR);
-  return 0.5 * (inviscid_flux(qL, m, beta) + inviscid_flux(qR, m, beta)) - 0.5 * roe_dissipation(qb, m, beta, qR - qL);
+  const kernels::Q f = kernels::roe_flux({qL[0], qL[1], qL[2], qL[3]}, {qR[0], qR[1], qR[2], qR[3]}, m.k.x(), m.k.y(),
+                                         m.k.z(), m.kt, beta);
+  return State(f.p, f.u, f.v, f.w);
 }
 
 }  // namespace freeflight::flow

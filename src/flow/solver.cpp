@@ -18,16 +18,6 @@ constexpr int kStep[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 /// A residual this many times its first value in a step (or a steady run) is a blow-up.
 constexpr double kBlowUp = 1e8;
 
-/// MUSCL limiter applied to the two one-sided differences (1 = unlimited kappa scheme).
-double limited(Limiter limiter, double a, double b) {
-  if (limiter == Limiter::kMinmod) return (a * b <= 0) ? 0.0 : (std::abs(a) < std::abs(b) ? a : b);
-  if (limiter == Limiter::kVanAlbada) {
-    constexpr double eps = 1e-12;
-    return (a * b <= 0) ? 0.0 : (a * (b * b + eps) + b * (a * a + eps)) / (a * a + b * b + 2 * eps);
-  }
-  return std::numeric_limits<double>::quiet_NaN();  // marker: unlimited
-}
-
 }  // namespace
 
 void BlockSolver::fill_ghost_band(std::vector<double>& a) const {
@@ -158,12 +148,14 @@ void BlockSolver::update_face_area_vectors() {
   for (int d = 0; d < 3; ++d) {
     const int* sd = kStep[d];
     for (auto& a : m_face_S[d]) a.resize(m_block.size());
+    m_face_kt[d].resize(m_block.size());
     for (int k = -g; k < n.nk + g; ++k)
       for (int j = -g; j < n.nj + g; ++j)
         for (int i = -g; i < n.ni + g; ++i) {
           if (!m_block.contains(i + sd[0], j + sd[1], k + sd[2])) continue;
           const std::size_t p0 = m_block.index(i, j, k), p1 = m_block.index(i + sd[0], j + sd[1], k + sd[2]);
           for (int c = 0; c < 3; ++c) m_face_S[d][c][p0] = 0.5 * (m_S[d][c][p0] + m_S[d][c][p1]);
+          m_face_kt[d][p0] = 0.5 * (m_kt[d][p0] + m_kt[d][p1]);
         }
   }
 }
@@ -463,171 +455,6 @@ void BlockSolver::apply_bcs(double t) {
   // discrete continuity fluxes through the boundary half-cells cannot balance exactly and the pressure
   // level drifts forever (the compatibility condition; method.md A.7: "fix p at one point").
   if (m_pressure_reference != static_cast<std::size_t>(-1)) m_q[0][m_pressure_reference] = 0.0;
-}
-
-void BlockSolver::compute_residual() {
-  const grid::Dims n = m_block.dims();
-  for (auto& r : m_res) std::fill(r.begin(), r.end(), 0.0);
-  const double beta = m_p.beta, kappa = m_p.kappa;
-  const bool unlimited = m_p.limiter == Limiter::kNone;
-  auto qat = [&](std::size_t p) { return State(m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]); };
-  for (int d = 0; d < 3; ++d) {
-    const int* s = kStep[d];
-    const int ext[3] = {n.ni, n.nj, n.nk};
-    // Faces between a and a+1 along d, a = -1 .. n-1: every solved point gets both of its faces.
-    int lo[3] = {0, 0, 0}, hi[3] = {n.ni, n.nj, n.nk};
-    lo[d] = -1;
-    hi[d] = ext[d];
-    for (int k = lo[2]; k < hi[2]; ++k)
-      for (int j = lo[1]; j < hi[1]; ++j)
-        for (int i = lo[0]; i < hi[0]; ++i) {
-          const int i1 = i + s[0], j1 = j + s[1], k1 = k + s[2];
-          const std::size_t pm = m_block.index(i - s[0], j - s[1], k - s[2]), p0 = m_block.index(i, j, k),
-                            p1 = m_block.index(i1, j1, k1), p2 = m_block.index(i1 + s[0], j1 + s[1], k1 + s[2]);
-          const bool own0 = m_active[p0] != 0, own1 = m_active[p1] != 0;
-          if (!own0 && !own1) continue;
-          // MUSCL reconstruction of the primitive variables to the face.
-          const State qm = qat(pm), q0 = qat(p0), q1 = qat(p1), q2 = qat(p2);
-          State qL, qR;
-          for (int c = 0; c < 4; ++c) {
-            const double dm = q0[c] - qm[c], dc = q1[c] - q0[c], dp = q2[c] - q1[c];
-            if (unlimited) {
-              qL[c] = q0[c] + 0.25 * ((1 - kappa) * dm + (1 + kappa) * dc);
-              qR[c] = q1[c] - 0.25 * ((1 - kappa) * dp + (1 + kappa) * dc);
-            } else {
-              qL[c] = q0[c] + 0.25 * ((1 - kappa) * limited(m_p.limiter, dm, dc) + (1 + kappa) * limited(m_p.limiter, dc, dm));
-              qR[c] = q1[c] - 0.25 * ((1 - kappa) * limited(m_p.limiter, dp, dc) + (1 + kappa) * limited(m_p.limiter, dc, dp));
-            }
-          }
-          FaceMetric fm;
-          fm.k = Vec3(m_face_S[d][0][p0], m_face_S[d][1][p0], m_face_S[d][2][p0]);
-          fm.kt = 0.5 * (m_kt[d][p0] + m_kt[d][p1]);
-          State F = roe_flux(qL, qR, fm, beta);
-          // Viscous momentum flux, Laplacian form with the cross derivatives.
-          for (int e = 0; e < 3; ++e) {
-            const double g = m_face_g[d][e][p0];
-            if (g == 0.0) continue;
-            const int* t = kStep[e];
-            if (e == d) {
-              for (int c = 1; c < 4; ++c) F[c] -= g * (m_q[c][p1] - m_q[c][p0]);
-            } else {
-              const std::size_t a0 = m_block.index(i + t[0], j + t[1], k + t[2]),
-                                a1 = m_block.index(i1 + t[0], j1 + t[1], k1 + t[2]),
-                                b0 = m_block.index(i - t[0], j - t[1], k - t[2]),
-                                b1 = m_block.index(i1 - t[0], j1 - t[1], k1 - t[2]);
-              for (int c = 1; c < 4; ++c) F[c] -= g * 0.25 * (m_q[c][a0] + m_q[c][a1] - m_q[c][b0] - m_q[c][b1]);
-            }
-          }
-          for (int c = 0; c < 4; ++c) {
-            if (own0) m_res[c][p0] += F[c];
-            if (own1) m_res[c][p1] -= F[c];
-          }
-        }
-  }
-}
-
-void BlockSolver::add_time_terms() {
-  if (m_dt <= 0) return;
-  const bool bdf2 = m_levels >= 2;
-  const double c0 = bdf2 ? 1.5 : 1.0, c1 = bdf2 ? 2.0 : 1.0, c2 = bdf2 ? 0.5 : 0.0;
-  for (std::size_t p = 0; p < m_block.size(); ++p) {
-    if (!m_active[p]) continue;
-    const double f = m_vol[p] / m_dt;
-    for (int c = 1; c < 4; ++c) m_res[c][p] += f * (c0 * m_q[c][p] - c1 * m_qn[c][p] + c2 * m_qnm1[c][p]);
-  }
-}
-
-void BlockSolver::prepare_preconditioner() {
-  const double beta = m_p.beta;
-  const bool unsteady = m_dt > 0;
-  const double time_coef = unsteady ? (m_levels >= 2 ? 1.5 : 1.0) / m_dt : 0.0;
-  const std::size_t N = m_block.size();
-  // Work arrays kept between calls (allocating them every sweep cost more than the sweep); every entry
-  // is overwritten below.
-  std::vector<double>& rho_sum = m_work_rho_sum;
-  const std::vector<double>& rho_v = m_visc_sum;
-  auto& rho = m_work_rho;
-  rho_sum.resize(N);
-  m_work_diag_p.resize(N);
-  m_work_diag_u.resize(N);
-  for (auto& r : rho) r.resize(N);
-  auto qat = [&](std::size_t p) { return State(m_q[0][p], m_q[1][p], m_q[2][p], m_q[3][p]); };
-  for (std::size_t p = 0; p < N; ++p) {
-    rho_sum[p] = 0.0;
-    if (m_vol[p] <= 0) {
-      for (int d = 0; d < 3; ++d) rho[d][p] = 0.0;
-      continue;
-    }
-    const State q = qat(p);
-    for (int d = 0; d < 3; ++d) {
-      const FaceMetric fm{Vec3(m_S[d][0][p], m_S[d][1][p], m_S[d][2][p]), m_kt[d][p]};
-      rho[d][p] = m_p.lusgs_relaxation * spectral_radius(q, fm, beta);
-      rho_sum[p] += rho[d][p];
-    }
-    // D = V/dtau + I_m V c/dt + sum(rho) (+ 2 rho_v on momentum); dtau = CFL V / sum(rho + 2 rho_v).
-    const double inv_dtau = (rho_sum[p] + rho_v[p]) / m_p.cfl;
-    m_work_diag_p[p] = 1.0 / (inv_dtau + rho_sum[p]);
-    m_work_diag_u[p] = 1.0 / (inv_dtau + rho_sum[p] + rho_v[p] + time_coef * m_vol[p]);
-  }
-}
-
-void BlockSolver::sweeps(const std::array<std::vector<double>, 4>& rhs_in, double rhs_sign) {
-  const grid::Dims n = m_block.dims();
-  const double beta = m_p.beta;
-  const auto& rho = m_work_rho;
-  auto inv_diag = [&](std::size_t p, int c) { return c == 0 ? m_work_diag_p[p] : m_work_diag_u[p]; };
-  auto neighbour_term = [&](int d, std::size_t nb, double sign, const State& dqn) {
-    // (A +- rho I)/2 dq at the neighbour, plus the viscous radius on the momentum components. A dq is
-    // formed directly: (beta k.du, k dp + U du + u (k.du)).
-    const Vec3 k(m_S[d][0][nb], m_S[d][1][nb], m_S[d][2][nb]);
-    const Vec3 u(m_q[1][nb], m_q[2][nb], m_q[3][nb]), du(dqn[1], dqn[2], dqn[3]);
-    const double kdu = k.dot(du), U = k.dot(u) + m_kt[d][nb];
-    const Vec3 Adu = k * dqn[0] + U * du + u * kdu;
-    const double rs = sign * rho[d][nb], rv = sign * m_visc[d][nb];
-    return State(0.5 * (beta * kdu + rs * dqn[0]), 0.5 * (Adu.x() + rs * du.x()) + rv * du.x(),
-                 0.5 * (Adu.y() + rs * du.y()) + rv * du.y(), 0.5 * (Adu.z() + rs * du.z()) + rv * du.z());
-  };
-  // No zeroing of m_dq: the sweeps read only solved neighbours, which the forward sweep has written.
-  auto dq_at = [&](std::size_t p) { return State(m_dq[0][p], m_dq[1][p], m_dq[2][p], m_dq[3][p]); };
-  // Forward sweep.
-  for (int k = 0; k < n.nk; ++k)
-    for (int j = 0; j < n.nj; ++j)
-      for (int i = 0; i < n.ni; ++i) {
-        const std::size_t p = m_block.index(i, j, k);
-        if (!m_active[p] || m_iblank[p] != kField) continue;
-        State rhs(rhs_sign * rhs_in[0][p], rhs_sign * rhs_in[1][p], rhs_sign * rhs_in[2][p], rhs_sign * rhs_in[3][p]);
-        for (int d = 0; d < 3; ++d) {
-          const int* s = kStep[d];
-          const std::size_t nb = m_block.index(i - s[0], j - s[1], k - s[2]);
-          if (!m_active[nb] || m_iblank[nb] != kField) continue;  // only solved points have an update
-          rhs += neighbour_term(d, nb, +1.0, dq_at(nb));
-        }
-        for (int c = 0; c < 4; ++c) m_dq[c][p] = rhs[c] * inv_diag(p, c);
-      }
-  // Backward sweep.
-  for (int k = n.nk - 1; k >= 0; --k)
-    for (int j = n.nj - 1; j >= 0; --j)
-      for (int i = n.ni - 1; i >= 0; --i) {
-        const std::size_t p = m_block.index(i, j, k);
-        if (!m_active[p] || m_iblank[p] != kField) continue;
-        State corr = State::Zero();
-        for (int d = 0; d < 3; ++d) {
-          const int* s = kStep[d];
-          const std::size_t nb = m_block.index(i + s[0], j + s[1], k + s[2]);
-          if (!m_active[nb] || m_iblank[nb] != kField) continue;  // only solved points have an update
-          corr += neighbour_term(d, nb, -1.0, dq_at(nb));
-        }
-        for (int c = 0; c < 4; ++c) m_dq[c][p] -= corr[c] * inv_diag(p, c);
-      }
-}
-
-void BlockSolver::lusgs() {
-  prepare_preconditioner();
-  sweeps(m_res, -1.0);  // -1.0 * r is -r exactly: the sweeps of before, bit for bit
-  for (std::size_t p = 0; p < m_block.size(); ++p) {
-    if (!m_active[p] || m_iblank[p] != kField) continue;
-    for (int c = 0; c < 4; ++c) m_q[c][p] += m_dq[c][p];
-  }
 }
 
 IterationStats BlockSolver::residual_norms() const {

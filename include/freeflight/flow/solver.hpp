@@ -257,6 +257,8 @@ class BlockSolver {
   std::array<std::vector<double>, 3> m_kt;                ///< grid terms per direction
   std::array<std::array<std::vector<double>, 3>, 3> m_face_S;  ///< [d][c]: mean area vector of the face p, p+e_d
   std::array<std::array<std::vector<double>, 3>, 3> m_face_g;  ///< [d][e]: nu S_d.S_e / V at that face
+  std::array<std::vector<double>, 3> m_face_kt;                ///< [d]: the mean grid term of that face
+  std::array<std::vector<double>, 4> m_work_flux;              ///< one row of face fluxes (compute_residual)
   std::vector<double> m_vol;
   std::vector<std::int8_t> m_iblank, m_active;
   std::array<bool, 3> m_periodic{false, false, false};
@@ -276,6 +278,8 @@ class BlockSolver {
   std::vector<double> m_visc_sum;
   void update_viscous_radii();
   std::array<std::vector<double>, 3> m_work_rho;
+  std::vector<std::int8_t> m_work_solved;              ///< solved(p), as prepare_preconditioner found it
+  std::array<std::vector<double>, 8> m_work_terms;     ///< a row's neighbour terms across rows and planes
   std::vector<std::size_t> m_solved;                    ///< Newton-Krylov: the solved points (keep_base)
   std::array<std::vector<double>, 4> m_base, m_work_rhs;  ///< Newton-Krylov: the base state, a sweep's rhs
   std::size_t m_pressure_reference = static_cast<std::size_t>(-1);  ///< point where p = 0 in a closed domain

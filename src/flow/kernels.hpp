@@ -1,0 +1,68 @@
+// The flow solver's point and face arithmetic as branch-free scalar functions on plain doubles, and the
+// row loops built from them (private to the flow module). A row is a run of consecutive points along i:
+// every array is read at the same offset plus a constant stride, so the compiler vectorises the loops
+// (build with -fno-math-errno so that sqrt stays an instruction). flux.cpp wraps the same functions
+// for the public State interface, so the solver and the unit tests of the flux share one formula.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+
+namespace freeflight::flow::kernels {
+
+/// The primitive state (p, u, v, w) at a point or a face side.
+struct Q {
+  double p, u, v, w;
+};
+
+/// The inviscid flux through a face of area vector k and grid term kt (method.md A.1).
+[[gnu::always_inline]] inline Q inviscid_flux(const Q& q, double kx, double ky, double kz, double kt, double beta) {
+  const double theta = kx * q.u + ky * q.v + kz * q.w, U = theta + kt;
+  return {beta * theta, q.u * U + kx * q.p, q.v * U + ky * q.p, q.w * U + kz * q.p};
+}
+
+/// |A(qb)| dq in closed form (method.md A.2): the double vortical eigenvalue U and the acoustic ones
+/// lambda = mid +- c, mid = U - kt/2, c = sqrt(mid^2 + beta |k|^2), with right eigenvectors
+/// r = (beta (lambda - U), beta k + u lambda) and left ones l = (|k|^2 / lambda, k). With
+/// lambda^2 = 2 mid lambda + beta |k|^2, lambda (l.r) = lambda E - beta |k|^2 kt, E = 2 (beta |k|^2 + mid theta),
+/// so each acoustic projection costs one division: a = (|lambda| - |U|) (|k|^2 dp + lambda k.du) / (lambda l.r).
+[[gnu::always_inline]] inline Q roe_dissipation(const Q& qb, double kx, double ky, double kz, double kt, double beta, const Q& dq) {
+  const double theta = kx * qb.u + ky * qb.v + kz * qb.w, U = theta + kt;
+  const double k2 = kx * kx + ky * ky + kz * kz, bk2 = beta * k2;
+  const double mid = U - 0.5 * kt, c = std::sqrt(mid * mid + bk2);
+  const double lp = mid + c, lm = mid - c, aU = std::abs(U);
+  const double E = 2.0 * (bk2 + mid * theta), skew = bk2 * kt;
+  const double kdu = kx * dq.u + ky * dq.v + kz * dq.w, kdp = k2 * dq.p;
+  const double ap = (std::abs(lp) - aU) * (kdp + lp * kdu) / (lp * E - skew);
+  const double am = (std::abs(lm) - aU) * (kdp + lm * kdu) / (lm * E - skew);
+  const double A = ap + am, B = ap * lp + am * lm, bA = beta * A;
+  return {aU * dq.p + beta * (B - U * A), aU * dq.u + bA * kx + qb.u * B, aU * dq.v + bA * ky + qb.v * B,
+          aU * dq.w + bA * kz + qb.w * B};
+}
+
+/// The Roe flux (F(qL) + F(qR)) / 2 - |A((qL + qR) / 2)| (qR - qL) / 2 (the arithmetic mean is the exact
+/// Roe average: every flux component is quadratic in q).
+[[gnu::always_inline]] inline Q roe_flux(const Q& L, const Q& R, double kx, double ky, double kz, double kt, double beta) {
+  const Q fl = inviscid_flux(L, kx, ky, kz, kt, beta), fr = inviscid_flux(R, kx, ky, kz, kt, beta);
+  const Q qb{0.5 * (L.p + R.p), 0.5 * (L.u + R.u), 0.5 * (L.v + R.v), 0.5 * (L.w + R.w)};
+  const Q dq{R.p - L.p, R.u - L.u, R.v - L.v, R.w - L.w};
+  const Q d = roe_dissipation(qb, kx, ky, kz, kt, beta, dq);
+  return {0.5 * (fl.p + fr.p) - 0.5 * d.p, 0.5 * (fl.u + fr.u) - 0.5 * d.u, 0.5 * (fl.v + fr.v) - 0.5 * d.v,
+          0.5 * (fl.w + fr.w) - 0.5 * d.w};
+}
+
+/// The largest |eigenvalue| of the flux Jacobian: |U - kt/2| + sqrt((U - kt/2)^2 + beta |k|^2).
+inline double spectral_radius(double u, double v, double w, double kx, double ky, double kz, double kt, double beta) {
+  const double mid = kx * u + ky * v + kz * w + 0.5 * kt;  // U - kt/2 with U = k.u + kt
+  return std::abs(mid) + std::sqrt(mid * mid + beta * (kx * kx + ky * ky + kz * kz));
+}
+
+/// The MUSCL limiters as selects (no branches): minmod and van Albada of the one-sided differences.
+inline double minmod(double a, double b) { return a * b <= 0 ? 0.0 : (std::abs(a) < std::abs(b) ? a : b); }
+inline double van_albada(double a, double b) {
+  constexpr double eps = 1e-12;
+  const double r = (a * (b * b + eps) + b * (a * a + eps)) / (a * a + b * b + 2 * eps);
+  return a * b <= 0 ? 0.0 : r;
+}
+
+}  // namespace freeflight::flow::kernels
