@@ -1,8 +1,8 @@
 // Throughput of the flow solver: point-sub-iterations per second on a 64^3 curvilinear block with all
 // terms on (Roe + MUSCL, viscous with cross derivatives, BDF2, LU-SGS), and a baseline in the same
 // run: a plain 7-point stencil sweep over arrays of the same size (what the memory system allows).
-//   mpiexec -n N build/bin/bench_flow_throughput [points_per_side=64] [subiterations=40] [runs=3] [--dump FILE]
-// Each run is 2 BDF2 steps of `subiterations` sub-iterations (about 10 s per run at 64^3 on one core of
+//   mpiexec -n N build/bin/bench_flow_throughput [points_per_side=64] [subiterations=100] [runs=3] [--dump FILE]
+// Each run is 2 BDF2 steps of `subiterations` sub-iterations (about 11 s per run at 64^3 on one core of
 // this machine in 2026); the runs continue one another on the same solver. It prints, for its own rank
 // count N (the block split as in a decomposed run), each run's rate, then
 //   flow_throughput ranks=N points=P point_subiterations_per_second_per_core=X min=A max=B runs=R
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
     else numbers.push_back(std::atoi(argv[a]));
   }
   const int n = numbers.size() > 0 ? numbers[0] : 64;
-  const int subits = numbers.size() > 1 ? numbers[1] : 40;
+  const int subits = numbers.size() > 1 ? numbers[1] : 100;
   const int runs = numbers.size() > 2 ? numbers[2] : 3;
   if (n < 8 || subits < 1 || runs < 1) {
     std::fprintf(stderr, "usage: bench_flow_throughput [points_per_side>=8] [subiterations>=1] [runs>=1] [--dump FILE]\n");

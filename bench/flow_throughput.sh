@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs bench_flow_throughput at 1 and 2 ranks and prints the parallel efficiency (of the medians).
-#   bench/flow_throughput.sh [build_dir=build] [points_per_side=64] [subiterations=40] [runs=3]
+#   bench/flow_throughput.sh [build_dir=build] [points_per_side=64] [subiterations=100] [runs=3]
 set -euo pipefail
-build=${1:-build}; n=${2:-64}; s=${3:-40}; runs=${4:-3}
+build=${1:-build}; n=${2:-64}; s=${3:-100}; runs=${4:-3}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 echo "cores: $(nproc)"
 lines=()

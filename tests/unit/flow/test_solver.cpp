@@ -243,3 +243,60 @@ TEST(Solver, LusgsRelaxationChangesTheRateNotTheAnswer) {
   EXPECT_LT(diff, 1e-7);
   EXPECT_LT(relaxed, classical);
 }
+
+// The residual is a sum of face fluxes, each added to one point and subtracted from its neighbour: over
+// a block periodic in every direction the residuals of all solved points sum to zero (to round-off) for
+// every MUSCL limiter, while the limiters change the residual itself where the field has extrema. And a
+// free stream stays a free stream on the curvilinear block with every limiter (the metric identities).
+TEST(Solver, FaceFluxesTelescopeAndKeepAFreeStreamWithEveryLimiter) {
+  const int n = 12;  // 11 distinct planes per direction, the seam stored twice
+  grid::Block box("box", {n, n + 1, n - 1}, 2);
+  for (int k = -2; k < box.dims().nk + 2; ++k)
+    for (int j = -2; j < box.dims().nj + 2; ++j)
+      for (int i = -2; i < box.dims().ni + 2; ++i)
+        box.set_point(i, j, k, {double(i) / (n - 1), 1.3 * double(j) / n, 0.8 * double(k) / (n - 2)});
+  box.compute_metrics();
+  std::array<flow::FaceBc, 6> periodic;
+  for (auto& f : periodic) f.type = flow::BcType::kPeriodic;
+  constexpr double kTwoPi = 6.283185307179586;
+  auto field = [&](const Vec3& x) {
+    const double a = kTwoPi * x.x(), b = kTwoPi * x.y() / 1.3, c = kTwoPi * x.z() / 0.8;
+    return State(0.3 * std::sin(a + b), 1.0 + 0.5 * std::cos(b) * std::sin(c), 0.4 * std::sin(c + a), -0.2 * std::cos(a));
+  };
+  std::vector<double> first_residual;
+  for (flow::Limiter limiter : {flow::Limiter::kNone, flow::Limiter::kMinmod, flow::Limiter::kVanAlbada}) {
+    flow::FlowParams p;
+    p.nu = 0.02;
+    p.limiter = limiter;
+    flow::BlockSolver s(box, periodic, p);
+    s.set_state(field, 0.0);
+    s.begin_steady();
+    flow::ResidualScale scale;
+    s.subiteration(1, scale);
+    double sum[4] = {0, 0, 0, 0}, gross = 0.0;
+    std::vector<double> r;
+    for (std::size_t m = 0; m < box.size(); ++m) {
+      if (!s.solved(m)) continue;
+      for (int c = 0; c < 4; ++c) sum[c] += s.residual()[c][m], gross += std::abs(s.residual()[c][m]);
+      r.push_back(s.residual()[1][m]);
+    }
+    ASSERT_GT(gross, 1e-3);
+    for (int c = 0; c < 4; ++c) EXPECT_LT(std::abs(sum[c]), 1e-13 * gross) << "limiter " << int(limiter) << " eq " << c;
+    if (first_residual.empty()) {
+      first_residual = r;
+    } else {
+      double change = 0.0;
+      for (std::size_t m = 0; m < r.size(); ++m) change = std::max(change, std::abs(r[m] - first_residual[m]));
+      EXPECT_GT(change, 1e-6) << "limiter " << int(limiter) << " left the residual as it was";
+    }
+    // A free stream on the curvilinear block.
+    const grid::Block b = curvilinear(11);
+    const State q0(0.1, 0.8, -0.3, 0.25);
+    std::array<flow::FaceBc, 6> faces;
+    for (auto& f : faces) f.type = flow::BcType::kFarfield, f.pressure = q0[0];
+    flow::BlockSolver fs(b, faces, p);
+    fs.initialize(q0, 0.0);
+    for (int step = 1; step <= 5; ++step) fs.step(0.05, 0.05 * step);
+    EXPECT_LT(max_deviation(fs, q0), 1e-11) << "limiter " << int(limiter);
+  }
+}
