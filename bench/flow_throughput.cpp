@@ -2,8 +2,8 @@
 // terms on (Roe + MUSCL, viscous with cross derivatives, BDF2, LU-SGS), and a baseline in the same
 // run: a plain 7-point stencil sweep over arrays of the same size (what the memory system allows).
 //   mpiexec -n N build/bin/bench_flow_throughput [points_per_side=64] [subiterations=100] [runs=3] [--dump FILE]
-// Each run is 2 BDF2 steps of `subiterations` sub-iterations (about 11 s per run at 64^3 on one core of
-// this machine in 2026); the runs continue one another on the same solver. It prints, for its own rank
+// Each run is 2 BDF2 steps per rank of `subiterations` sub-iterations (about 11 s per run at 64^3 on this
+// machine in 2026, at any rank count); the runs continue one another on the same solver. It prints, for its own rank
 // count N (the block split as in a decomposed run), each run's rate, then
 //   flow_throughput ranks=N points=P point_subiterations_per_second_per_core=X min=A max=B runs=R
 // with X the median over the runs. --dump writes the final state (p, u, v, w at the real points of
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
       0.0);
   s.step(0.01, 0.01);  // warm-up step (first-touch of all arrays), BDF1
   const double points = static_cast<double>(global.dims().points());
-  const int steps = 2;
+  const int steps = 2 * ranks;  // the same seconds per run at any rank count
   std::vector<double> rates, seconds;
   double t_new = 0.01;
   for (int r = 0; r < runs; ++r) {

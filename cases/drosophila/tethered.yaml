@@ -3,7 +3,7 @@
 # t/T = 5 is the start of the free-flight runs case1.yaml and case2.yaml.
 #
 #   freeflight cases/drosophila/tethered.yaml --dry-run      # check it and print u_ref, Re, k
-#   freeflight cases/drosophila/tethered.yaml                # in the fluid, one rank, ~6 s per step
+#   freeflight cases/drosophila/tethered.yaml                # in the fluid, one rank, ~3.5 s per step (~23 min a wingbeat)
 #   freeflight cases/drosophila/tethered.yaml --set dynamics.aerodynamics=none   # without the fluid
 #
 # The wing-body junction is treated crudely (docs/overset.md); the fly's forces are not validated yet.
