@@ -2,6 +2,7 @@
 #include "freeflight/app/kinematics_export.hpp"
 #include "freeflight/app/run_kinds.hpp"
 #include "freeflight/app/time_loop.hpp"
+#include "freeflight/app/wall_time.hpp"
 #include "freeflight/config/options.hpp"
 #include "freeflight/app/grids.hpp"
 #include "freeflight/grid/plot3d.hpp"
@@ -166,16 +167,25 @@ int run(const CliOptions& options) {
     return 0;
   }
 
+  std::int64_t restart_step = 0;
   if (!options.restart.empty()) {
     // Read and verified now (a damaged file is exit 4 before anything runs); checked against the case
     // by the run itself, which knows its blocks.
     const io::SnapshotReader r(options.restart);
+    restart_step = r.info().step;
     log.info("restart snapshot {}: a '{}' case at step {}, t = {:.6g}{}", options.restart, r.info().case_type,
              r.info().step, r.info().time, r.info().phase.empty() ? "" : fmt::format(", phase {}", r.info().phase));
   }
 
   if (const int code = stopped_during(options.dry_run ? "the dry run" : "after reading the case")) return code;
   if (options.dry_run) {
+    if (shortfall.empty()) {
+      for (const auto& line : wall_time_forecast(cfg, derived, calibrate_flow_rate(), parallel::world_size(), restart_step))
+        log.info("{}", line);
+    }
+    if (options.restart.empty()) {
+      if (const std::string w = release_workflow(cfg, options.case_file); !w.empty()) log.info("{}", w);
+    }
     log.info("dry run: the case is valid; nothing was solved");
     return 0;
   }

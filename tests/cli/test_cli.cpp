@@ -142,6 +142,41 @@ TEST(Cli, DryRunPrintsTable2QuantitiesAndWritesTheResolvedCase) {
   EXPECT_EQ(body(slurp(out / "case.resolved.yaml")), body(resolved));
 }
 
+// The dry run's forecast: steps x sub-iterations x points over the rate it measured (times the overset
+// factor 1.4), consistent with the figures it prints; none without a fluid; the release workflow of a
+// free case that starts tethered.
+TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
+  const fs::path out = scratch("forecast");
+  const Result r = run(kTethered + " --dry-run --output " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string key = "2000 steps x up to 70 sub-iterations x 262908 points at ";
+  const std::size_t at = r.output.find(key);
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const double rate = std::stod(r.output.substr(at + key.size()));
+  const std::size_t t = r.output.find("at most about ");
+  ASSERT_NE(t, std::string::npos);
+  std::istringstream in(r.output.substr(t + 14));
+  double value = 0.0;
+  std::string unit;
+  in >> value >> unit;
+  const double seconds = value * (unit == "h" ? 3600.0 : unit == "min" ? 60.0 : 1.0);
+  const double expected = 2000.0 * 70 * 262908 * 1.4 / rate;
+  EXPECT_NEAR(seconds / expected, 1.0, 0.06) << r.output;  // the printed rate and time are rounded
+  EXPECT_GT(rate, 1e5);
+  EXPECT_FALSE(contains(r, "released from its tethered phase"));
+
+  const Result none = run(kTethered + " --dry-run --set dynamics.aerodynamics=none --output " + out.string());
+  ASSERT_EQ(none.code, 0) << none.output;
+  EXPECT_FALSE(contains(none, "estimated wall time")) << none.output;
+
+  const Result free = run(std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/drosophila/case1.yaml --dry-run --output " +
+                          out.string());
+  ASSERT_EQ(free.code, 0) << free.output;
+  EXPECT_TRUE(contains(free, "4800 steps x up to 70 sub-iterations")) << free.output;
+  EXPECT_TRUE(contains(free, "released from its tethered phase at t/T = 5 (step 2000)")) << free.output;
+  EXPECT_TRUE(contains(free, "--restart <tethered output>/snapshots/snapshot_00002000.h5")) << free.output;
+}
+
 TEST(Cli, SetOverridesReachTheResolvedCase) {
   const fs::path out = scratch("sweep");
   const Result r = run(kTethered + " --dry-run --output " + out.string() +
