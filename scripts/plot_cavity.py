@@ -18,6 +18,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "..", "tests", "validation", "data")
 
 
+from figure_out import figure_path  # noqa: E402
+
 def read_line(path):
     try:
         return np.genfromtxt(path, delimiter=",", names=True, skip_header=1)
@@ -29,7 +31,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("output", help="the run's output folder (with lines/u_vertical.csv, lines/v_horizontal.csv)")
     p.add_argument("--re", type=int, default=100, choices=[100, 1000], help="Ghia column to compare with")
-    p.add_argument("--out", help="PNG file (default OUTPUT/cavity.png)")
+    p.add_argument("--out", help="PNG file, or a folder for cavity.png (default OUTPUT/cavity.png)")
     a = p.parse_args()
     u = read_line(os.path.join(a.output, "lines", "u_vertical.csv"))
     v = read_line(os.path.join(a.output, "lines", "v_horizontal.csv"))
@@ -54,7 +56,7 @@ def main():
     a2.set_title(f"RMS difference {rms_v:.4f}")
     fig.suptitle(f"Lid-driven cavity, Re = {a.re}")
     fig.tight_layout()
-    out = a.out or os.path.join(a.output, "cavity.png")
+    out = figure_path("plot_cavity.py", a.out, "cavity.png", a.output)
     fig.savefig(out, dpi=110)
     print(f"{out}: RMS u {rms_u:.4f}, RMS v {rms_v:.4f} (of the lid speed)")
 

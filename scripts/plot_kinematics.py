@@ -21,6 +21,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+from figure_out import figure_folder  # noqa: E402
+
 def read(path):
     # Line 1 is the '#' units line, line 2 the column names.
     try:
@@ -79,12 +81,12 @@ def main():
     p.add_argument("--cycle", type=int, default=1, help="cycle drawn in Fig. 4 (default 1)")
     p.add_argument("--free", type=float, nargs=2, default=[5.0, 12.0], metavar=("FROM", "TO"),
                    help="t/T range of Fig. 5 (default 5 12: the free flight)")
-    p.add_argument("--out", default=".", help="folder for the PNG files")
+    p.add_argument("--out", help="folder for the two PNG files (default: the first CSV's folder)")
     a = p.parse_args()
     labels = a.labels or [os.path.basename(os.path.dirname(os.path.abspath(c))) or c for c in a.csv]
     if len(labels) != len(a.csv):
         sys.exit("plot_kinematics.py: give one label per CSV")
-    os.makedirs(a.out, exist_ok=True)
+    a.out = figure_folder("plot_kinematics.py", a.out, os.path.dirname(a.csv[0]) or ".")
     datas = [read(c) for c in a.csv]
     print(fig4(datas[0], a.cycle, a.out))
     print(fig5(datas, labels, a.free[0], a.free[1], a.out))

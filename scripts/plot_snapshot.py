@@ -3,7 +3,11 @@
 
   scripts/plot_snapshot.py output/cavity/snapshots/snapshot_00003737.h5
   scripts/plot_snapshot.py SNAPSHOT --field vorticity_z --axis k --index 0 --out slice.png
+  scripts/plot_snapshot.py output/cavity/snapshots/snapshot_*.h5 --out frames/   # one PNG per snapshot
   scripts/plot_snapshot.py SNAPSHOT --list            # what the snapshot holds
+
+One snapshot: --out is the PNG file (or a folder to put SNAPSHOT.png in); several: --out is a folder.
+Without --out each PNG goes beside its snapshot.
 
 The slice is a grid plane (i, j or k = index, 0-based) of one block, coloured by a field (p, u, v, w,
 vorticity_x/y/z, iblank, or `speed` = |u|), drawn in physical coordinates: the two coordinates that vary
@@ -25,29 +29,47 @@ except ImportError:
     sys.exit("plot_snapshot.py: needs h5py (Debian: apt-get install python3-h5py)")
 
 
+from figure_out import figure_folder, figure_path  # noqa: E402
+
+
 def fail(msg):
     sys.exit(f"plot_snapshot.py: {msg}")
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("snapshot", help="a snapshot_*.h5 file")
+    p.add_argument("snapshot", nargs="+", help="snapshot_*.h5 files (one PNG each)")
     p.add_argument("--block", help="block name (default: the first)")
     p.add_argument("--field", default="speed", help="dataset to colour by, or `speed` (default)")
     p.add_argument("--axis", default="k", choices=["i", "j", "k"], help="normal of the slice (default k)")
     p.add_argument("--index", type=int, help="plane index, 0-based (default: the middle)")
     p.add_argument("--arrows", action="store_true", help="add in-plane velocity arrows")
     p.add_argument("--list", action="store_true", help="print the snapshot's header and datasets, then stop")
-    p.add_argument("--out", help="PNG file (default: SNAPSHOT with .png)")
+    p.add_argument("--out", help="PNG file for one snapshot, folder for several (default: beside each snapshot)")
     a = p.parse_args()
+    many = len(a.snapshot) > 1
+    folder = figure_folder("plot_snapshot.py", a.out, ".") if many and a.out else None
+    for snapshot in a.snapshot:
+        name = os.path.splitext(os.path.basename(snapshot))[0] + ".png"
+        if a.list:
+            out = None
+        elif many:
+            out = os.path.join(folder or os.path.dirname(snapshot) or ".", name)
+        else:
+            out = figure_path("plot_snapshot.py", a.out, name, os.path.dirname(snapshot) or ".")
+        draw(snapshot, a, out)
+
+
+def draw(snapshot, a, out):
+    """One snapshot's slice to `out` (or its --list)."""
     try:
-        f = h5py.File(a.snapshot, "r")
+        f = h5py.File(snapshot, "r")
     except OSError as e:
-        fail(f"cannot open {a.snapshot}: {e}")
+        fail(f"cannot open {snapshot}: {e}")
     fmt = f.attrs.get("format")
     fmt = fmt.decode() if isinstance(fmt, bytes) else fmt
     if fmt != "freeflight snapshot":
-        fail(f"{a.snapshot} is not a freeflight snapshot (format attribute: {fmt!r})")
+        fail(f"{snapshot} is not a freeflight snapshot (format attribute: {fmt!r})")
     if a.list:
         for k in ["code_version", "case_name", "case_type", "step", "time", "dt", "cycle", "phase", "time_levels",
                   "ranks", "blocks"]:
@@ -62,7 +84,7 @@ def main():
         f.visititems(show)
         return
     if "blocks" not in f:
-        fail(f"{a.snapshot} holds no flow blocks (a run without a fluid); try --list")
+        fail(f"{snapshot} holds no flow blocks (a run without a fluid); try --list")
     names = list(f["blocks"].keys())
     name = a.block or names[0]
     if name not in f["blocks"]:
@@ -104,10 +126,10 @@ def main():
     ax.set_xlabel(f"{h} [L_ref]")
     ax.set_ylabel(f"{v} [L_ref]")
     ax.set_aspect("equal")
-    ax.set_title(f"{os.path.basename(a.snapshot)}: block {name}, {a.axis} = {index}, t = {t:.6g}")
-    out = a.out or os.path.splitext(a.snapshot)[0] + ".png"
+    ax.set_title(f"{os.path.basename(snapshot)}: block {name}, {a.axis} = {index}, t = {t:.6g}")
     fig.tight_layout()
     fig.savefig(out, dpi=120)
+    plt.close(fig)
     print(f"plot_snapshot.py: wrote {out}")
 
 

@@ -28,6 +28,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+from figure_out import figure_path  # noqa: E402
+
 def fail(msg):
     sys.exit(f"plot_validation.py: {msg}")
 
@@ -173,9 +175,9 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("case", choices=["taylor_green", "taylor_green_line", "stokes", "sphere"])
     p.add_argument("output", help="the run's output folder")
-    p.add_argument("--out", help="PNG file (default OUTPUT/CASE.png)")
+    p.add_argument("--out", help="PNG file, or a folder for CASE.png (default OUTPUT/CASE.png)")
     a = p.parse_args()
-    png = a.out or os.path.join(a.output, f"{a.case}.png")
+    png = figure_path("plot_validation.py", a.out, f"{a.case}.png", a.output)
     {"taylor_green": taylor_green, "taylor_green_line": taylor_green_line, "stokes": stokes,
      "sphere": sphere}[a.case](a.output, png)
     print(f"plot_validation.py: wrote {png}")

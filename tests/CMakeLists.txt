@@ -128,3 +128,9 @@ if(FREEFLIGHT_BENCH)
             --set "grid.blocks[2].dims=[17,19,9]" --set "grid.blocks[3].dims=[17,19,9]")
   set_tests_properties(bench_fly_step_format PROPERTIES LABELS cli TIMEOUT 120)
 endif()
+
+# The plot scripts' --out forms and the README's glob of snapshots (Python: matplotlib, h5py from Debian).
+add_test(NAME plot_scripts_out
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_scripts.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${PROJECT_BINARY_DIR}/test-tmp/plot_scripts)
+set_tests_properties(plot_scripts_out PROPERTIES LABELS cli TIMEOUT 180)

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The plot scripts' --out (issue 15 item 8): a file for one figure, a folder for several, beside the data
+# without --out (never the current folder), a .png refused where several figures are drawn; the README's
+# glob of snapshots works.  plot_scripts.sh BUILD_DIR SOURCE_DIR SCRATCH
+set -euo pipefail
+bin=$1/bin/freeflight; src=$2; tmp=$3
+rm -rf "$tmp"; mkdir -p "$tmp/cwd"; cd "$tmp/cwd"
+py=/usr/bin/python3
+fail() { echo "plot_scripts.sh: $*" >&2; exit 1; }
+
+"$bin" "$src/cases/validation/taylor_green.yaml" --output "$tmp/tg" --quiet \
+  --set time.steps=2 --set output.snapshots.every_steps=1 >/dev/null
+snaps=("$tmp"/tg/snapshots/snapshot_*.h5)
+[ ${#snaps[@]} -ge 2 ] || fail "expected two snapshots, found ${#snaps[@]}"
+$py "$src/scripts/plot_snapshot.py" "${snaps[@]}" >/dev/null                  # each beside its snapshot
+for s in "${snaps[@]}"; do [ -f "${s%.h5}.png" ] || fail "no ${s%.h5}.png"; done
+$py "$src/scripts/plot_snapshot.py" "${snaps[@]}" --out "$tmp/frames/" >/dev/null
+[ "$(ls "$tmp/frames" | wc -l)" -eq ${#snaps[@]} ] || fail "frames/ does not hold one PNG per snapshot"
+$py "$src/scripts/plot_snapshot.py" "${snaps[0]}" --out "$tmp/one.png" >/dev/null
+[ -f "$tmp/one.png" ] || fail "no one.png"
+$py "$src/scripts/plot_snapshot.py" "${snaps[0]}" --out "$tmp/frames" | grep -q "frames/snapshot_" || fail "a folder --out"
+if $py "$src/scripts/plot_snapshot.py" "${snaps[@]}" --out "$tmp/x.png" 2>/dev/null; then fail "a .png for several"; fi
+
+"$bin" kinematics "$src/cases/drosophila/case1.yaml" --output "$tmp/k1" --quiet >/dev/null
+$py "$src/scripts/plot_kinematics.py" "$tmp/k1/kinematics.csv" >/dev/null
+[ -f "$tmp/k1/kinematics_fig4.png" ] && [ -f "$tmp/k1/kinematics_fig5.png" ] || fail "kinematics figures not beside the CSV"
+if $py "$src/scripts/plot_kinematics.py" "$tmp/k1/kinematics.csv" --out "$tmp/k.png" 2>/dev/null; then fail "kinematics: a .png"; fi
+
+$py "$src/scripts/plot_validation.py" taylor_green "$tmp/tg" --out "$tmp/figs/" >/dev/null
+[ -f "$tmp/figs/taylor_green.png" ] || fail "plot_validation: no figs/taylor_green.png"
+[ -z "$(ls -A "$tmp/cwd")" ] || fail "something was written into the current folder: $(ls "$tmp/cwd")"
+echo "plot_scripts.sh: all forms of --out as documented"
