@@ -294,10 +294,10 @@ std::vector<std::string> split_path(const std::string& path) {
       const auto close = path.find(']', i);
       if (close == std::string::npos || close == i + 1) return {};
       const std::string index = path.substr(i + 1, close - i - 1);
-      // Digits only, and few enough to fit any list (a longer one is no list index).
-      if (index.size() > 9 || !std::all_of(index.begin(), index.end(), [](char d) { return d >= '0' && d <= '9'; })) {
-        return {};
-      }
+      // Digits only, and few enough to fit any list (a longer one is no list index); or `size`, the
+      // entry one past the end (append).
+      const bool digits = std::all_of(index.begin(), index.end(), [](char d) { return d >= '0' && d <= '9'; });
+      if (index != "size" && (index.size() > 9 || !digits)) return {};
       parts.push_back("[" + index + "]");
       i = close;
     } else {
@@ -318,8 +318,8 @@ std::string apply_override(YAML::Node& root, const std::vector<std::string>& par
     const std::string& part = parts[i];
     const bool last = i + 1 == parts.size();
     if (part[0] == '[') {
-      const std::size_t index = std::stoul(part.substr(1, part.size() - 2));
       if (!cur.IsSequence()) return fmt::format("'{}' is not a list, so it has no entry {}", walked, part);
+      const std::size_t index = part == "[size]" ? cur.size() : std::stoul(part.substr(1, part.size() - 2));
       if (index > cur.size()) {
         return fmt::format("'{}' has {} entries: {} is past its end (use [{}] to append)", walked, cur.size(), part,
                            cur.size());
@@ -339,7 +339,9 @@ std::string apply_override(YAML::Node& root, const std::vector<std::string>& par
         cur[part] = value;
         return {};
       }
-      if (!cur[part] || cur[part].IsNull()) cur[part] = YAML::Node(YAML::NodeType::Map);
+      // A missing section is created: a list when an entry of it comes next ([0] or [size]).
+      const bool list_next = parts[i + 1][0] == '[';
+      if (!cur[part] || cur[part].IsNull()) cur[part] = YAML::Node(list_next ? YAML::NodeType::Sequence : YAML::NodeType::Map);
       YAML::Node next = cur[part];
       cur.reset(next);
     }
@@ -395,7 +397,7 @@ Override parse_override(const std::string& argument) {
   }
   if (split_path(o.path).empty()) {
     throw core::InputError(
-        fmt::format("--set '{}': '{}' is not a key path (dotted keys, [N] for list entries)", argument, o.path));
+        fmt::format("--set '{}': '{}' is not a key path (dotted keys, [N] for list entries, [size] to append one)", argument, o.path));
   }
   return o;
 }

@@ -167,6 +167,20 @@ TEST(Overrides, ListEntriesByIndexAndAppend) {
   EXPECT_EQ(c.output.probes[1].name, "b");
   EXPECT_NE(error_of(text, {"output.probes[5].name=x"}).find("past its end"), std::string::npos);
   EXPECT_NE(error_of(kRigid, {"flier.mass.x=1"}).find("is a value, not a section"), std::string::npos);
+
+  // [size] appends an entry, to an existing list or to one the case does not have yet.
+  const auto d = load(text, {"output.probes[size]={name: c, point: [7, 8, 9]}", "output.probes[size]={name: d, point: [0, 1, 0]}"});
+  ASSERT_EQ(d.output.probes.size(), 3u);
+  EXPECT_EQ(d.output.probes[1].name, "c");
+  EXPECT_EQ(d.output.probes[2].name, "d");
+  EXPECT_DOUBLE_EQ(d.output.probes[1].point[2], 9.0);
+  const auto e = load(kRigid, {"output.probes[size]={name: only, point: [1, 1, 1]}"});
+  ASSERT_EQ(e.output.probes.size(), 1u);
+  EXPECT_EQ(e.output.probes[0].name, "only");
+  EXPECT_NE(error_of(kRigid, {"flier.inertia[size]=1"}).find("flier.inertia has 4 entries: expected exactly 3"),
+            std::string::npos);
+  EXPECT_NE(error_of(kRigid, {"flier.mass[size]=1"}).find("'flier.mass' is not a list, so it has no entry [size]"),
+            std::string::npos);
 }
 
 TEST(Overrides, MalformedArgumentsAreRefused) {
