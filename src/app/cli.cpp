@@ -47,6 +47,9 @@ void add_case_options(CLI::App& app, CliOptions& o) {
   app.add_option("--output", o.output, "Output folder (overrides output.directory)")
       ->type_name("DIR")
       ->check([](const std::string& s) { return s.empty() ? std::string("an empty folder name") : std::string(); });
+  app.add_flag("--overwrite", o.overwrite,
+               "Replace another case's run in the output folder (its snapshots, CSV and HDF5 files, log and resolved "
+               "case); without it such a folder is refused");
   app.add_flag("-q,--quiet", o.quiet, "Print warnings and errors only");
   app.add_option("--log-level", o.log_level, std::string("Log level: ") + core::kLogLevels)
       ->type_name("LEVEL")

@@ -12,9 +12,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "freeflight/config/derived.hpp"
 #include "freeflight/config/loader.hpp"
@@ -93,6 +96,50 @@ std::string memory_shortfall(const config::Derived& d) {
                      available / GiB);
 }
 
+/// The output folder may hold this case's earlier run (continued or rerun) but not another case's: its
+/// snapshots and time series would mix. With --overwrite the other run's files go first (not in a dry
+/// run, and never the snapshot this run restarts from). Returns false for a dry run that must leave the
+/// other run alone (its resolved case included). Rank 0 only (on_root).
+bool claim_output_folder(const std::string& out_dir, const config::CaseConfig& cfg, const CliOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path resolved = fs::path(out_dir) / "case.resolved.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(resolved, ec)) return true;
+  std::ifstream in(resolved);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string other = config::case_name_in(text.str());
+  if (other.empty() || other == cfg.case_.name) return true;
+  if (!o.overwrite) {
+    throw core::InputError(fmt::format("the output folder {} holds a run of another case, '{}' (its case.resolved.yaml); "
+                                       "this case is '{}': choose another --output, or give --overwrite to replace "
+                                       "that run",
+                                       out_dir, other, cfg.case_.name));
+  }
+  if (!o.restart.empty()) {
+    const fs::path r = fs::weakly_canonical(o.restart, ec), d = fs::weakly_canonical(out_dir, ec);
+    if (std::mismatch(d.begin(), d.end(), r.begin(), r.end()).first == d.end()) {
+      throw core::InputError(fmt::format("--overwrite would delete the restart snapshot {}: it lies in the output "
+                                         "folder {} (another case's run); copy it out first or choose another --output",
+                                         o.restart, out_dir));
+    }
+  }
+  if (o.dry_run) {
+    core::logger().warn("the output folder {} holds a run of case '{}': a run with --overwrite replaces it; the dry "
+                        "run leaves it as it is (no resolved case written)", out_dir, other);
+    return false;
+  }
+  int removed = 0;
+  for (const auto& e : fs::directory_iterator(out_dir)) {
+    const std::string ext = e.path().extension().string();
+    const bool ours = e.path().filename() == "snapshots" || e.path().filename() == "case.resolved.yaml" ||
+                      ext == ".csv" || ext == ".h5" || ext == ".xmf" || ext == ".xyz" || ext == ".log";
+    if (ours) removed += static_cast<int>(fs::remove_all(e.path()) > 0);
+  }
+  core::logger().warn("--overwrite: removed the run of case '{}' from {} ({} entries)", other, out_dir, removed);
+  return true;
+}
+
 std::string resolved_header(const CliOptions& o) {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
@@ -127,18 +174,23 @@ int run(const CliOptions& options) {
   const config::Derived derived = config::derive(cfg);
 
   const std::string& out_dir = cfg.output.directory;
+  bool write_resolved = true;
   on_root([&] {
     core::ensure_directory(out_dir);
-    core::add_log_file((std::filesystem::path(out_dir) / "freeflight.log").string());
+    write_resolved = claim_output_folder(out_dir, cfg, options);
+    if (write_resolved) core::add_log_file((std::filesystem::path(out_dir) / "freeflight.log").string());
   });
+  write_resolved = parallel::broadcast_from_root(write_resolved ? std::string("1") : std::string()) == "1";
 
   log.info("{} on {} rank{}", version_text(), parallel::world_size(), parallel::world_size() == 1 ? "" : "s");
   log.info("case '{}' ({}) from {}", cfg.case_.name, cfg.case_.type, options.case_file);
   for (const auto& line : config::describe(cfg, derived)) log.info("  {}", line);
 
   const std::string resolved = (std::filesystem::path(out_dir) / "case.resolved.yaml").string();
-  on_root([&] { core::write_file_atomically(resolved, resolved_header(options) + config::to_yaml(cfg)); });
-  log.info("resolved case written to {}", resolved);
+  if (write_resolved) {
+    on_root([&] { core::write_file_atomically(resolved, resolved_header(options) + config::to_yaml(cfg)); });
+    log.info("resolved case written to {}", resolved);
+  }
 
   // What cannot fit is refused before anything is allocated; a dry run says so and skips the grid.
   const std::string shortfall = memory_shortfall(derived);

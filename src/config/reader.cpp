@@ -456,4 +456,14 @@ CaseConfig load_case(const CaseSource& source, const std::vector<Override>& over
   return config;
 }
 
+std::string case_name_in(const std::string& text) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    if (root.IsMap() && root["case"] && root["case"].IsMap() && root["case"]["name"] && root["case"]["name"].IsScalar())
+      return root["case"]["name"].as<std::string>();
+  } catch (const YAML::Exception&) {
+  }
+  return "";
+}
+
 }  // namespace freeflight::config

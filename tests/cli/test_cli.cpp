@@ -170,11 +170,38 @@ TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
   EXPECT_FALSE(contains(none, "estimated wall time")) << none.output;
 
   const Result free = run(std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/drosophila/case1.yaml --dry-run --output " +
-                          out.string());
+                          (out / "case1").string());
   ASSERT_EQ(free.code, 0) << free.output;
   EXPECT_TRUE(contains(free, "4800 steps x up to 70 sub-iterations")) << free.output;
   EXPECT_TRUE(contains(free, "released from its tethered phase at t/T = 5 (step 2000)")) << free.output;
   EXPECT_TRUE(contains(free, "--restart <tethered output>/snapshots/snapshot_00002000.h5")) << free.output;
+}
+
+// An output folder that holds another case's run is refused (its files untouched) unless --overwrite,
+// which removes that run first; a dry run never touches it; the same case may run there again.
+TEST(Cli, AnotherCasesOutputFolderIsRefusedUnlessOverwrite) {
+  const fs::path out = scratch("claim");
+  const std::string fall = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/verification/free_fall.yaml --quiet --output " +
+                           out.string();
+  ASSERT_EQ(run(fall).code, 0);
+  const std::string series = slurp(out / "timeseries.csv");
+  const Result other = run(fall + " --set case.name=other");
+  EXPECT_EQ(other.code, 2) << other.output;
+  EXPECT_TRUE(contains(other, "holds a run of another case, 'free_fall'")) << other.output;
+  EXPECT_TRUE(contains(other, "--overwrite")) << other.output;
+  EXPECT_NE(slurp(out / "case.resolved.yaml").find("name: free_fall"), std::string::npos);
+  EXPECT_EQ(slurp(out / "timeseries.csv"), series);
+  EXPECT_EQ(run(fall).code, 0);  // the same case again
+
+  const Result dry = run(fall + " --set case.name=other --overwrite --dry-run");
+  EXPECT_EQ(dry.code, 0) << dry.output;
+  EXPECT_NE(slurp(out / "case.resolved.yaml").find("name: free_fall"), std::string::npos);
+
+  const Result replaced = run(fall + " --set case.name=other --set time.end=0.01 --overwrite");
+  EXPECT_EQ(replaced.code, 0) << replaced.output;
+  EXPECT_TRUE(contains(replaced, "removed the run of case 'free_fall'")) << replaced.output;
+  EXPECT_NE(slurp(out / "case.resolved.yaml").find("name: other"), std::string::npos);
+  EXPECT_NE(slurp(out / "timeseries.csv"), series);
 }
 
 TEST(Cli, SetOverridesReachTheResolvedCase) {
@@ -318,7 +345,7 @@ TEST(Cli, KinematicsExportCoversTheSchedule) {
           << a << " row " << i;
     }
   }
-  const Result bad = run("kinematics " + kCases + "verification/free_fall.yaml --output " + out.string());
+  const Result bad = run("kinematics " + kCases + "verification/free_fall.yaml --output " + (out / "free_fall").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_TRUE(contains(bad, "needs a flier case")) << bad.output;
 }
@@ -417,7 +444,7 @@ TEST(Cli, StepsAtTheSubIterationCapAreWarnedOfOnceAndCounted) {
   ASSERT_EQ(ok.code, 0) << ok.output;
   EXPECT_FALSE(contains(ok, "sub-iteration cap")) << ok.output;
   // An unconverged steady run says so at warning level (and exits 0: it did what it was asked).
-  const Result steady = run(kCases + "validation/cavity.yaml -q --output " + out.string() +
+  const Result steady = run(kCases + "validation/cavity.yaml -q --output " + (out / "cavity").string() +
                             " --set 'grid.blocks[0].dims=[17,17,3]' --set flow.steady_max_iterations=50");
   EXPECT_EQ(steady.code, 0) << steady.output;
   EXPECT_TRUE(contains(steady, "NOT converged (flow.steady_max_iterations reached)")) << steady.output;

@@ -203,7 +203,11 @@ TEST(Snapshots, WhatARestartCannotChangeIsRefusedWithExit2) {
     EXPECT_NE(msg.find(k.says), std::string::npos) << msg;
   }
   std::string msg;
-  EXPECT_EQ(run(bin() + " " + case_file("verification/free_fall.yaml") + " -q" + s, msg), 2) << msg;
+  EXPECT_EQ(run(bin() + " " + case_file("verification/free_fall.yaml") + " -q --restart " + snap(out, 2) +
+                    " --output " + (out / "free_fall").string(),
+                msg),
+            2)
+      << msg;
   EXPECT_NE(msg.find("'flow' case"), std::string::npos) << msg;
 }
 

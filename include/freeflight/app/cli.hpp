@@ -18,6 +18,7 @@ struct CliOptions {
   std::vector<std::string> sets;  ///< --set key.path=value, in order
   std::string output;             ///< --output DIR (overrides output.directory)
   std::string restart;            ///< --restart FILE
+  bool overwrite = false;         ///< --overwrite: replace another case's run in the output folder
   bool quiet = false;             ///< warnings and errors only
   std::string log_level = "info";
   bool print_case_reference = false;  ///< print docs/case-reference.md to stdout and exit

@@ -48,4 +48,7 @@ std::string to_yaml(const CaseConfig& config);
 /// Markdown reference of every key: meaning, type, unit, default, allowed values (docs/case-reference.md).
 std::string case_reference_markdown();
 
+/// The `case.name` of a case text (a run's case.resolved.yaml), or "" when it has none or is no YAML.
+std::string case_name_in(const std::string& text);
+
 }  // namespace freeflight::config
