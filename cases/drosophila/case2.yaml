@@ -53,8 +53,9 @@ time:
   steps_per_cycle: 400
 
 flow:                           # the sub-iterations (docs/method.md, "The fly's step"; measured on this grid)
-  max_subiterations: 70         # with 0.7 below: F_x, F_z within 0.62% (RMS) of a 300-sub-iteration reference
-  lusgs_relaxation: 0.7         # over 40 steps (1.1% at 50, 2.1% at 50 with 1.0); the sweeps' radii x 0.7
+  max_subiterations: 40         # with the two below: F_x, F_z within 0.73% (RMS) of a 300-sub-iteration
+  wall_block_subiterations: 3   # reference over 40 steps (70 x 1 gave 0.62% for 30% more work, 30 x 3 1.0%)
+  lusgs_relaxation: 0.7         # the sweeps' radii x 0.7 (2.1% at 50 sub-iterations with 1.0, 1.1% with 0.7)
   divergence_tolerance: 1.0e-3  # a step ends early only at residual_drop 1e-3 and max |div u| <= 1e-3 u_ref/c_m
 
 dynamics:

@@ -3,7 +3,7 @@
 # t/T = 5 is the start of the free-flight runs case1.yaml and case2.yaml.
 #
 #   freeflight cases/drosophila/tethered.yaml --dry-run      # check it and print u_ref, Re, k
-#   freeflight cases/drosophila/tethered.yaml                # in the fluid, one rank, ~3.5 s per step (~23 min a wingbeat)
+#   freeflight cases/drosophila/tethered.yaml                # in the fluid, one rank, ~2.5 s per step (~17 min a wingbeat)
 #   freeflight cases/drosophila/tethered.yaml --set dynamics.aerodynamics=none   # without the fluid
 #
 # The wing-body junction is treated crudely (docs/overset.md); the fly's forces are not validated yet.
@@ -47,8 +47,9 @@ time:
   steps_per_cycle: 400
 
 flow:                           # the sub-iterations (docs/method.md, "The fly's step"; measured on this grid)
-  max_subiterations: 70         # with 0.7 below: F_x, F_z within 0.62% (RMS) of a 300-sub-iteration reference
-  lusgs_relaxation: 0.7         # over 40 steps (1.1% at 50, 2.1% at 50 with 1.0); the sweeps' radii x 0.7
+  max_subiterations: 40         # with the two below: F_x, F_z within 0.73% (RMS) of a 300-sub-iteration
+  wall_block_subiterations: 3   # reference over 40 steps (70 x 1 gave 0.62% for 30% more work, 30 x 3 1.0%)
+  lusgs_relaxation: 0.7         # the sweeps' radii x 0.7 (2.1% at 50 sub-iterations with 1.0, 1.1% with 0.7)
   divergence_tolerance: 1.0e-3  # a step ends early only at residual_drop 1e-3 and max |div u| <= 1e-3 u_ref/c_m
 
 dynamics:

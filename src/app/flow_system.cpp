@@ -75,6 +75,7 @@ flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds) {
   p.krylov_tolerance = fc.krylov_tolerance;
   p.mass_correction = fc.mass_correction;
   p.lusgs_relaxation = fc.lusgs_relaxation;
+  p.wall_block_subiterations = static_cast<int>(fc.wall_block_subiterations);
   switch (config::wall_pressure(fc)) {
     case config::WallPressure::kAcceleration: p.wall_pressure = flow::WallPressure::kAcceleration; break;
     case config::WallPressure::kZeroGradient: p.wall_pressure = flow::WallPressure::kZeroGradient; break;
@@ -333,7 +334,16 @@ flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::Residu
   std::vector<flow::IterationStats> own;
   std::vector<flow::IterationStats>& stats = each ? *each : own;
   stats.clear();
-  for (std::size_t b = 0; b < m_solvers.size(); ++b) stats.push_back(m_solvers[b]->subiteration(it, scale[b]));
+  for (std::size_t b = 0; b < m_solvers.size(); ++b) {
+    stats.push_back(m_solvers[b]->subiteration(it, scale[b]));
+    // A body-fitted block repeats its sub-iteration with its receivers held (flow.wall_block_subiterations);
+    // the norms are the first one's, the blow-up check runs on each.
+    const int repeats = m_overset && m_wall_face[b] >= 0 ? m_p.wall_block_subiterations : 1;
+    for (int extra = 1; extra < repeats; ++extra) {
+      flow::ResidualScale own_scale = scale[b];
+      m_solvers[b]->subiteration(it, own_scale);
+    }
+  }
   return system_stats(stats, it, m_p.beta, peak);
 }
 

@@ -24,6 +24,21 @@ std::string hours(double s) {
   return fmt::format("{:.1f} h", s / 3600);
 }
 
+/// Point-sub-iterations of one sub-iteration of the system: every point once, the points of body-fitted
+/// blocks (a wall face) flow.wall_block_subiterations times when the grid is overset.
+double point_subiterations(const config::CaseConfig& c, const config::Derived& d) {
+  double n = double(d.grid_points);
+  if (!c.grid || c.grid->blocks.size() < 2 || !c.flow) return n;
+  for (const auto& b : c.grid->blocks) {
+    const auto& f = b.boundaries;
+    bool wall = false;
+    for (const auto* face : {&f.imin, &f.imax, &f.jmin, &f.jmax, &f.kmin, &f.kmax})
+      wall = wall || config::boundary_type(*face) == config::BoundaryType::kWall;
+    if (wall && b.dims) n += double(c.flow->wall_block_subiterations - 1) * double((*b.dims)[0] * (*b.dims)[1] * (*b.dims)[2]);
+  }
+  return n;
+}
+
 }  // namespace
 
 double calibrate_flow_rate() {
@@ -64,16 +79,19 @@ std::vector<std::string> wall_time_forecast(const config::CaseConfig& c, const c
   const bool overset = c.grid && c.grid->blocks.size() > 1;
   const std::int64_t steps = steady ? 1 : std::max<std::int64_t>(d.steps - first_step, 0);
   const std::int64_t per_step = steady ? f.steady_max_iterations : f.max_subiterations;
-  const double work = double(steps) * double(per_step) * double(d.grid_points);
+  const double work = double(steps) * double(per_step) * point_subiterations(c, d);
   const double seconds = work / (rate * ranks) * (overset ? kOversetOverhead : 1.0);
   const std::string what = steady ? fmt::format("a steady solve of up to {} iterations", per_step)
                                   : fmt::format("{} steps x up to {} sub-iterations", steps, per_step);
+  const std::string repeats = overset && f.wall_block_subiterations > 1
+                                  ? fmt::format(" (those of body-fitted blocks x {})", f.wall_block_subiterations)
+                                  : "";
   const std::string extra =
       overset ? fmt::format(", x {} for the overset work as measured on the shipped fly", kOversetOverhead) : "";
-  return {fmt::format("estimated wall time: at most about {} on {} rank{} ({} x {} points at {:.2g} "
+  return {fmt::format("estimated wall time: at most about {} on {} rank{} ({} x {} points{} at {:.2g} "
                       "point-sub-iterations/s per rank, measured now on a 48x48x16 block{}; steps that converge early "
                       "take less; the machine's speed varies, count on +-30%)",
-                      hours(seconds), ranks, ranks == 1 ? "" : "s", what, d.grid_points, rate, extra)};
+                      hours(seconds), ranks, ranks == 1 ? "" : "s", what, d.grid_points, repeats, rate, extra)};
 }
 
 std::string release_workflow(const config::CaseConfig& c, const std::string& case_file) {

@@ -142,14 +142,15 @@ TEST(Cli, DryRunPrintsTable2QuantitiesAndWritesTheResolvedCase) {
   EXPECT_EQ(body(slurp(out / "case.resolved.yaml")), body(resolved));
 }
 
-// The dry run's forecast: steps x sub-iterations x points over the rate it measured (times the overset
-// factor 1.4), consistent with the figures it prints; none without a fluid; the release workflow of a
+// The dry run's forecast: steps x sub-iterations x points (the body and wing blocks' 9801 + 2 x 15015
+// points three times) over the rate it measured, times the overset factor 1.4, consistent with the
+// figures it prints; none without a fluid; the release workflow of a
 // free case that starts tethered.
 TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
   const fs::path out = scratch("forecast");
   const Result r = run(kTethered + " --dry-run --output " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  const std::string key = "2000 steps x up to 70 sub-iterations x 262908 points at ";
+  const std::string key = "2000 steps x up to 40 sub-iterations x 262908 points (those of body-fitted blocks x 3) at ";
   const std::size_t at = r.output.find(key);
   ASSERT_NE(at, std::string::npos) << r.output;
   const double rate = std::stod(r.output.substr(at + key.size()));
@@ -160,7 +161,7 @@ TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
   std::string unit;
   in >> value >> unit;
   const double seconds = value * (unit == "h" ? 3600.0 : unit == "min" ? 60.0 : 1.0);
-  const double expected = 2000.0 * 70 * 262908 * 1.4 / rate;
+  const double expected = 2000.0 * 40 * (262908 + 2 * 39831) * 1.4 / rate;
   EXPECT_NEAR(seconds / expected, 1.0, 0.06) << r.output;  // the printed rate and time are rounded
   EXPECT_GT(rate, 1e5);
   EXPECT_FALSE(contains(r, "released from its tethered phase"));
@@ -172,7 +173,7 @@ TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
   const Result free = run(std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/drosophila/case1.yaml --dry-run --output " +
                           (out / "case1").string());
   ASSERT_EQ(free.code, 0) << free.output;
-  EXPECT_TRUE(contains(free, "4800 steps x up to 70 sub-iterations")) << free.output;
+  EXPECT_TRUE(contains(free, "4800 steps x up to 40 sub-iterations")) << free.output;
   EXPECT_TRUE(contains(free, "released from its tethered phase at t/T = 5 (step 2000)")) << free.output;
   EXPECT_TRUE(contains(free, "--restart <tethered output>/snapshots/snapshot_00002000.h5")) << free.output;
 }
@@ -520,4 +521,34 @@ TEST(Cli, HelpHasOneUsageBlock) {
   ASSERT_NE(first, std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("Usage:", first + 1), std::string::npos) << r.output;
   EXPECT_TRUE(contains(r, "128 + N stopped by signal N")) << r.output;
+}
+
+// flow.wall_block_subiterations: the coarse fly's first two steps from rest reach the same tolerance in
+// about half the system sub-iterations with 3 (measured 105 + 515 against 211 + 900), and the forces
+// agree to 1% of |F| (measured 0.2%: the mass correction's uniform velocity is set by the iteration's path,
+// docs/method.md, "The fly's step").
+TEST(Cli, WallBlockSubiterationsConvergeTheFlyInFewerSystemSubiterations) {
+  const fs::path out = scratch("wall_block");
+  const std::string fly = kCases + "drosophila/tethered.yaml -q --set time.steps=2 --set output.snapshots.every_steps=0 "
+                          "--set 'grid.blocks[0].dims=[25,29,21]' --set 'grid.blocks[1].dims=[17,17,7]' "
+                          "--set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]' "
+                          "--set flow.max_subiterations=2000 --set flow.residual_drop=1e-6 --set flow.divergence_tolerance=1e-4";
+  double subits[2] = {0, 0}, F[2][3] = {};
+  for (int v = 0; v < 2; ++v) {
+    const fs::path dir = out / (v == 0 ? "one" : "three");
+    const Result r = run(fly + " --set flow.wall_block_subiterations=" + (v == 0 ? "1" : "3") + " --output " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const Csv h = read_csv(dir / "flow_history.csv");
+    ASSERT_EQ(h.rows.size(), 2u);
+    for (std::size_t s = 0; s < 2; ++s) {
+      subits[v] += h.at(s, "subiterations");
+      EXPECT_LT(h.at(s, "relative_residual"), 1e-6);
+    }
+    const Csv t = read_csv(dir / "timeseries.csv");
+    for (int c = 0; c < 3; ++c) F[v][c] = t.at(t.rows.size() - 1, std::string("F") + "xyz"[c]);
+  }
+  std::printf("wall_block_subiterations 1 / 3: %.0f / %.0f system sub-iterations over 2 steps\n", subits[0], subits[1]);
+  EXPECT_LT(subits[1], 0.75 * subits[0]);
+  const double norm = std::sqrt(F[0][0] * F[0][0] + F[0][1] * F[0][1] + F[0][2] * F[0][2]);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(F[1][c], F[0][c], 0.01 * norm) << "F" << "xyz"[c];
 }

@@ -90,6 +90,7 @@ struct FlowConfig {
   std::string wall_pressure = "extrapolate";
   bool mass_correction = true;
   double lusgs_relaxation = 1.0;
+  std::int64_t wall_block_subiterations = 1;
   std::string subiterations = "lusgs";
   std::int64_t krylov_vectors = 20;
   double krylov_tolerance = 0.05;
@@ -127,7 +128,13 @@ struct FlowConfig {
       "The factor omega on the spectral radii of the LU-SGS sweeps (A+- = (A +- omega rho I)/2 and the diagonal): "
       "1 is the classical, diagonally dominant scheme; below 1 the sweeps converge faster but may lose stability "
       "(the fly: 0.7 halves the residual after 50 sub-iterations, 0.5 diverged). Results at convergence do not "
-      "depend on it.");
+      "depend on it on one block; overset blocks' by a little (see wall_block_subiterations).");
+    v("wall_block_subiterations", wall_block_subiterations, "", Rule::range(1, 20),
+      "Overset grids, `lusgs`: how many LU-SGS sub-iterations each body-fitted block (one with a wall face) takes "
+      "per sub-iteration of the whole system, the extra ones with its receivers held. Its near-wall layers converge "
+      "slowest, and it holds few points: the fly's 3 cost 30% more per sub-iteration and halve the force error at "
+      "30 (docs/method.md, \"The fly's step\"). Converged results move by about 0.2% of |F| with it (the mass "
+      "correction's uniform velocity is set by the iteration's path).");
     v("subiterations", subiterations, "", Rule::one_of({"lusgs", "newton_krylov"}),
       "How an unsteady step's sub-iterations solve its equations: `lusgs` = one LU-SGS sweep pair in local "
       "pseudo-time per sub-iteration; `newton_krylov` = Newton steps whose linear systems GMRES solves "

@@ -59,6 +59,9 @@ struct FlowParams {
   /// The factor on the spectral radii of the LU-SGS splitting A+- = (A +- omega rho I) / 2 and its
   /// diagonal (1: the classical scheme, which is diagonally dominant).
   double lusgs_relaxation = 1.0;
+  /// Overset systems (app::FlowSystem): sub-iterations of each block with a wall face per sub-iteration
+  /// of the system, the extra ones with the receivers held.
+  int wall_block_subiterations = 1;
   /// Newton-Krylov sub-iterations (app::FlowSystem): GMRES vectors per Newton step and its tolerance.
   bool newton_krylov = false;
   /// Overset blocks enclosed by Dirichlet velocities shed their mass excess through their receivers
