@@ -73,6 +73,8 @@ std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
                "Parse and validate the case, print derived quantities and a memory estimate, write "
                "OUTPUT/case.resolved.yaml, and exit");
   cli.add_option("--restart", o.restart, "Continue from an HDF5 snapshot")->type_name("FILE")->check(restart_file);
+  cli.add_flag("--restart-any-case", o.restart_any_case,
+               "Continue from a snapshot whose case had another fluid, flier or grid (refused without it; logged)");
   cli.add_flag("--print-case-reference", o.print_case_reference,
                "Print the reference of every case key (Markdown) and exit");
   cli.set_version_flag("--version", version_text(), "Print the version and git hash, and exit");

@@ -140,6 +140,26 @@ bool claim_output_folder(const std::string& out_dir, const config::CaseConfig& c
   return true;
 }
 
+/// A restart continues the same physical problem: the snapshot's case had this case's fluid, flier and
+/// grid generators (the kinematics, phases, time, numerics, boundary values and prescribed motions may
+/// change: tethered -> free is the intended use).
+/// --restart-any-case allows the rest, with a warning naming what differs.
+void check_same_physics(const io::SnapshotInfo& s, const config::CaseConfig& cfg, const CliOptions& o) {
+  if (s.case_type != cfg.case_.type) return;  // the run's own check names the case types
+  const std::vector<std::string> differ =
+      config::differing_keys(s.case_yaml, config::to_yaml(cfg), {"fluid", "flier", "grid"}, {"boundaries", "motion"});
+  if (differ.empty()) return;
+  std::string list;
+  for (const auto& d : differ) list += (list.empty() ? "" : "; ") + d;
+  const std::string what = fmt::format("--restart {}: the snapshot's case '{}' had another fluid, flier or grid: {} "
+                                       "(snapshot's value against this case's)",
+                                       o.restart, s.case_name, list);
+  if (!o.restart_any_case) {
+    throw core::InputError(what + "; give --restart-any-case to continue from it anyway");
+  }
+  core::logger().warn("{}; continuing as --restart-any-case asks", what);
+}
+
 std::string resolved_header(const CliOptions& o) {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
@@ -225,6 +245,7 @@ int run(const CliOptions& options) {
     // by the run itself, which knows its blocks.
     const io::SnapshotReader r(options.restart);
     restart_step = r.info().step;
+    check_same_physics(r.info(), cfg, options);
     log.info("restart snapshot {}: a '{}' case at step {}, t = {:.6g}{}", options.restart, r.info().case_type,
              r.info().step, r.info().time, r.info().phase.empty() ? "" : fmt::format(", phase {}", r.info().phase));
   }

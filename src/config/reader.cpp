@@ -466,4 +466,46 @@ std::string case_name_in(const std::string& text) {
   return "";
 }
 
+namespace {
+
+void compare_nodes(const YAML::Node& a, const YAML::Node& b, const std::string& path, std::vector<std::string>& out,
+                   const std::vector<std::string>& ignore, std::size_t limit) {
+  if (out.size() >= limit) return;
+  if (a.IsMap() && b.IsMap()) {
+    for (const auto& kv : a) {
+      const std::string key = kv.first.as<std::string>();
+      if (std::find(ignore.begin(), ignore.end(), key) != ignore.end()) continue;
+      if (b[key]) compare_nodes(kv.second, b[key], path + "." + key, out, ignore, limit);
+    }
+  } else if (a.IsSequence() && b.IsSequence()) {
+    if (a.size() != b.size()) {
+      out.push_back(fmt::format("{} ({} against {} entries)", path, a.size(), b.size()));
+      return;
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) compare_nodes(a[i], b[i], fmt::format("{}[{}]", path, i), out, ignore, limit);
+  } else if (a.IsScalar() && b.IsScalar()) {
+    if (a.Scalar() != b.Scalar()) out.push_back(fmt::format("{} ({} against {})", path, a.Scalar(), b.Scalar()));
+  } else if (a.Type() != b.Type()) {
+    out.push_back(path);
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> differing_keys(const std::string& a, const std::string& b,
+                                        const std::vector<std::string>& sections,
+                                        const std::vector<std::string>& ignore, std::size_t limit) {
+  std::vector<std::string> out;
+  try {
+    const YAML::Node x = YAML::Load(a), y = YAML::Load(b);
+    if (!x.IsMap() || !y.IsMap()) return out;
+    for (const auto& s : sections) {
+      if (x[s] && y[s]) compare_nodes(x[s], y[s], s, out, ignore, limit);
+      else if (bool(x[s]) != bool(y[s])) out.push_back(s + (x[s] ? " (only in the snapshot's case)" : " (only in this case)"));
+    }
+  } catch (const YAML::Exception&) {
+  }
+  return out;
+}
+
 }  // namespace freeflight::config

@@ -195,7 +195,8 @@ TEST(Snapshots, WhatARestartCannotChangeIsRefusedWithExit2) {
   struct Case {
     std::string args, says;
   };
-  for (const Case& k : {Case{"--set time.steps=4 --set 'grid.blocks[0].dims=[17,17,3]'", "grid differs"},
+  for (const Case& k : {Case{"--set time.steps=4 --set 'grid.blocks[0].dims=[17,17,3]'", "grid.blocks[0].dims[0] (33 against 17)"},
+                        Case{"--set time.steps=4 --set 'grid.blocks[0].dims=[17,17,3]' --restart-any-case", "grid differs"},
                         Case{"--set time.steps=4 --set time.dt=0.02", "time step"},
                         Case{"--set time.steps=2", "nothing to continue"}}) {
     std::string msg;
@@ -209,6 +210,12 @@ TEST(Snapshots, WhatARestartCannotChangeIsRefusedWithExit2) {
             2)
       << msg;
   EXPECT_NE(msg.find("'flow' case"), std::string::npos) << msg;
+  // Another fluid (or flier, or grid) is another problem: refused, unless asked for (then logged).
+  const std::string re50 = " --set time.steps=4 --set fluid.reynolds=50";
+  EXPECT_EQ(run(bin() + " " + c + re50 + s, msg), 2) << msg;
+  EXPECT_NE(msg.find("had another fluid, flier or grid: fluid.reynolds (20 against 50)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--restart-any-case"), std::string::npos) << msg;
+  EXPECT_EQ(run(bin() + " " + c + re50 + s + " --restart-any-case", msg), 0) << msg;
 }
 
 TEST(Snapshots, SigtermWritesASnapshotFromWhichTheRunEndsTheSame) {

@@ -19,6 +19,7 @@ struct CliOptions {
   std::string output;             ///< --output DIR (overrides output.directory)
   std::string restart;            ///< --restart FILE
   bool overwrite = false;         ///< --overwrite: replace another case's run in the output folder
+  bool restart_any_case = false;  ///< --restart-any-case: a snapshot of another fluid, flier or grid
   bool quiet = false;             ///< warnings and errors only
   std::string log_level = "info";
   bool print_case_reference = false;  ///< print docs/case-reference.md to stdout and exit

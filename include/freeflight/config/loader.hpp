@@ -51,4 +51,11 @@ std::string case_reference_markdown();
 /// The `case.name` of a case text (a run's case.resolved.yaml), or "" when it has none or is no YAML.
 std::string case_name_in(const std::string& text);
 
+/// Where two case texts (resolved cases) differ inside the top-level `sections`: the dotted paths of
+/// differing values (at most `limit`), comparing only the keys both hold (and none named in `ignore`),
+/// lists entry by entry. Empty when they agree or a text is no YAML mapping.
+std::vector<std::string> differing_keys(const std::string& a, const std::string& b,
+                                        const std::vector<std::string>& sections,
+                                        const std::vector<std::string>& ignore = {}, std::size_t limit = 4);
+
 }  // namespace freeflight::config
