@@ -4,7 +4,7 @@
 // of a tethered run, and prints one line
 //   fly_step ranks=R points=P seconds_per_step=S subiterations_median=K residual_drop_median=D div_max_median=V
 //            peak_rss_bytes_per_point=B
-// With --diagnose it also says, after each step, each block's net continuity residual against the sum of
+// With --diagnose it also says (for rank 0's tiles), after each step, each block's net continuity residual against the sum of
 // its magnitudes (one sign throughout: a mass excess the block cannot shed), which block and which kind
 // of point hold the residual (fringe receivers' neighbours, points next to a wall — an O-grid's two tube
 // ends apart — the rest), where |div u| is largest, and each block's relative residual / max |div u| and
@@ -91,15 +91,17 @@ void diagnose(const app::FlowSystem& f, double beta) {
     std::string kind;
   };
   std::vector<Worst> worst;
-  for (std::size_t b = 0; b < f.size(); ++b) {
-    // The block's net mass imbalance (the sum of its continuity residuals, R / beta, u_ref L_ref^2)
-    // against the sum of their magnitudes: near 1, the block cannot shed a mass excess.
+  for (std::size_t t = 0; t < f.tiles(); ++t) {
+    // The tile's net mass imbalance (the sum of its continuity residuals, R / beta, u_ref L_ref^2)
+    // against the sum of their magnitudes: near 1, a block cannot shed a mass excess.
+    const std::size_t b = f.tile(t).block;
+    const flow::BlockSolver& s = f.tile_solver(t);
+    const grid::Block& g = *f.tile(t).grid;
     double net = 0.0, gross = 0.0;
-    for (std::size_t p = 0; p < f.block(b).size(); ++p)
-      if (f.solver(b).solved(p)) net += f.solver(b).residual()[0][p] / beta, gross += std::abs(f.solver(b).residual()[0][p]) / beta;
-    std::printf("  continuity of %-11s sum R/beta %+.3e, sum |R|/beta %.3e\n", f.block(b).name().c_str(), net, gross);
-    const flow::BlockSolver& s = f.solver(b);
-    const grid::Block& g = f.block(b);
+    for (std::size_t p = 0; p < g.size(); ++p)
+      if (s.solved(p)) net += s.residual()[0][p] / beta, gross += std::abs(s.residual()[0][p]) / beta;
+    std::printf("  continuity of %-11s tile %d: sum R/beta %+.3e, sum |R|/beta %.3e\n", f.block(b).name().c_str(),
+                f.tile(t).index, net, gross);
     const grid::Dims n = g.dims();
     const bool wall_block = std::find(f.solids().begin(), f.solids().end(), b) != f.solids().end();
     for (int k = 0; k < n.nk; ++k)
@@ -127,7 +129,8 @@ void diagnose(const app::FlowSystem& f, double beta) {
           total += r;
           const double div = std::abs(r0);
           if (worst.size() < 6 || div > worst.back().div) {
-            worst.push_back({div, b, i, j, k, kind});
+            const auto& o0 = f.tile(t).begin;
+            worst.push_back({div, b, i + o0[0], j + o0[1], k + o0[2], kind});
             std::sort(worst.begin(), worst.end(), [](const Worst& x, const Worst& y) { return x.div > y.div; });
             if (worst.size() > 6) worst.pop_back();
           }
@@ -207,7 +210,7 @@ int main(int argc, char** argv) {
       its.push_back(st.iterations);
       drops.push_back(st.relative_residual);
       divs.push_back(st.max_divergence);
-      const dynamics::Wrench w = app::flier_wrench(f, state, u);
+      const dynamics::Wrench w = app::flier_wrench(f.wall_forces(state.x_G / u.length), state, u);
       if (parallel::world_rank() == 0) {
         std::printf("step %lld t/T=%.4f: %d sub-iterations, residual %.3e of its peak, max |div u| %.3e, %.2f s; "
                     "F = (%.6e, %.6e, %.6e) N, N_y = %.6e N m\n",

@@ -15,7 +15,7 @@ freeflight_module(core
   DEPS Eigen3::Eigen spdlog::spdlog fmt::fmt)
 
 freeflight_module(parallel
-  SOURCES parallel/environment.cpp parallel/decomposition.cpp
+  SOURCES parallel/environment.cpp parallel/decomposition.cpp parallel/tiles.cpp
   DEPS freeflight::core
   PRIVATE_DEPS MPI::MPI_CXX)
 

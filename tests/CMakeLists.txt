@@ -96,27 +96,23 @@ add_test(NAME mpi_bad_case_2_ranks
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/expect.sh 2 "must be > 0"
           ${FREEFLIGHT_MPIEXEC} $<TARGET_FILE:freeflight> ${PROJECT_SOURCE_DIR}/cases/drosophila/tethered.yaml
           --dry-run --set fluid.kinematic_viscosity=-1 --output ${PROJECT_BINARY_DIR}/test-tmp/mpi_bad)
-# What this version cannot run yet is said plainly: overset blocks (and fliers in the fluid) on 2 ranks.
-add_test(NAME mpi_overset_2_ranks_not_yet
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/expect.sh 2 "overset runs work on one rank so far"
-          ${FREEFLIGHT_MPIEXEC} $<TARGET_FILE:freeflight> ${PROJECT_SOURCE_DIR}/cases/validation/taylor_green_overset.yaml
-          --output ${PROJECT_BINARY_DIR}/test-tmp/mpi_overset)
-add_test(NAME mpi_flier_fluid_2_ranks_not_yet
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/expect.sh 2 "a flier in the fluid runs on one rank so far"
-          ${FREEFLIGHT_MPIEXEC} $<TARGET_FILE:freeflight> ${PROJECT_SOURCE_DIR}/cases/drosophila/tethered.yaml
-          --output ${PROJECT_BINARY_DIR}/test-tmp/mpi_flier)
-set_tests_properties(mpi_dry_run_2_ranks mpi_bad_case_2_ranks mpi_overset_2_ranks_not_yet mpi_flier_fluid_2_ranks_not_yet
-                     PROPERTIES LABELS mpi TIMEOUT 120)
+set_tests_properties(mpi_dry_run_2_ranks mpi_bad_case_2_ranks PROPERTIES LABELS mpi TIMEOUT 120)
 freeflight_unit_test(mpi_tests
-  SOURCES mpi/test_decomposition.cpp
+  SOURCES mpi/test_decomposition.cpp mpi/test_overset_ranks.cpp
   LIBS freeflight::core
   LABELS mpi)
 target_compile_definitions(mpi_tests PRIVATE FREEFLIGHT_MPIEXEC="${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root")
 add_dependencies(mpi_tests freeflight)
 if(CMAKE_BUILD_TYPE STREQUAL "asan")
-  set_tests_properties(mpi_dry_run_2_ranks mpi_bad_case_2_ranks mpi_overset_2_ranks_not_yet mpi_flier_fluid_2_ranks_not_yet
+  set_tests_properties(mpi_dry_run_2_ranks mpi_bad_case_2_ranks
                        PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# The cluster scripts with sbatch replaced by a stub that runs each job here (label `cli`).
+add_test(NAME cluster_scripts_slurm_stub
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_stub.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:freeflight>
+          ${PROJECT_BINARY_DIR}/test-tmp/cluster_stub)
+set_tests_properties(cluster_scripts_slurm_stub PROPERTIES LABELS cli TIMEOUT 300)
 
 # The fly-step benchmark's output format (a short run on the coarse demo grid; no timing is checked).
 if(FREEFLIGHT_BENCH)

@@ -48,10 +48,10 @@ void place_flier_blocks(FlowSystem& f, const kinematics::FlierPose& pose, const 
   }
 }
 
-dynamics::Wrench flier_wrench(const FlowSystem& f, const dynamics::RigidState& state, const FlierUnits& u) {
+dynamics::Wrench flier_wrench(const std::vector<forces::Wrench>& walls, const dynamics::RigidState& state,
+                              const FlierUnits& u) {
   core::Vec3 F = core::Vec3::Zero(), N = core::Vec3::Zero();
-  for (std::size_t b : f.solids()) {
-    const forces::Wrench w = f.wall_forces(b, state.x_G / u.length);
+  for (const forces::Wrench& w : walls) {
     F += w.force();
     N += w.torque;
   }

@@ -19,6 +19,7 @@
 #include "freeflight/app/setup.hpp"
 #include "freeflight/config/options.hpp"
 #include "freeflight/core/error.hpp"
+#include "freeflight/core/logger.hpp"
 #include "freeflight/parallel/environment.hpp"
 
 namespace freeflight::app {
@@ -49,7 +50,8 @@ class FlierRun final : public RunKind {
     const flow::State q0(m_fc.initial_pressure, m_fc.initial_velocity[0], m_fc.initial_velocity[1],
                          m_fc.initial_velocity[2]);
     m_flow.initialize([&](flow::BlockSolver& s) { s.initialize(q0, m_c.time.start / m_d.t_ref); });
-    m_wrench = flier_wrench(m_flow, m_state, m_units);
+    m_walls = m_flow.wall_forces(m_state.x_G / m_units.length);
+    m_wrench = flier_wrench(m_walls, m_state, m_units);
     m_wrench_before = m_wrench;
   }
   std::int64_t restore(const io::SnapshotReader& r) override {
@@ -92,7 +94,8 @@ class FlierRun final : public RunKind {
       m_cap.record(m_stats, fmt::format("step {} (t/T = {:.6g})", n, t / m_d.period));
     }
     m_wrench_before = m_wrench;
-    m_wrench = flier_wrench(m_flow, m_state, m_units);
+    m_walls = m_flow.wall_forces(m_state.x_G / m_units.length);  // once per step, on every rank
+    m_wrench = flier_wrench(m_walls, m_state, m_units);
     return true;
   }
   void rows(std::int64_t n, double t) override {
@@ -104,8 +107,9 @@ class FlierRun final : public RunKind {
                       st.residual[2], st.residual[3], st.max_divergence});
     }
     const double force = m_units.force, torque = m_units.torque();
-    for (std::size_t b : m_flow.solids()) {
-      const forces::Wrench w = m_flow.wall_forces(b, m_state.x_G / m_units.length);
+    for (std::size_t m = 0; m < m_walls.size(); ++m) {
+      const std::size_t b = m_flow.solids()[m];
+      const forces::Wrench& w = m_walls[m];
       const core::Vec3 F = w.force() * force, Fp = w.pressure * force, N = w.torque * torque;
       m_forces->row({double(n), t, double(b), F.x(), F.y(), F.z(), Fp.x(), Fp.y(), Fp.z(), N.x(), N.y(), N.z()});
     }
@@ -117,10 +121,11 @@ class FlierRun final : public RunKind {
   }
   std::vector<io::XdmfBlock> write_state(io::SnapshotWriter& w) override { return app::write_state(w, state()); }
   SnapshotLabel label(std::int64_t, double t) const override {
-    return {t / m_d.period, m_phases.of_snapshot(t, m_d.dt_case).name, m_flow.solver(0).time_levels()};
+    return {t / m_d.period, m_phases.of_snapshot(t, m_d.dt_case).name, m_flow.time_levels()};
   }
   std::string finish(std::int64_t, double) override {
     m_cap.report();
+    for (const auto& l : m_flow.load_report()) core::logger().info("{}", l);
     return fmt::format("final X = [{:.9g}, {:.9g}, {:.9g}] m; timeseries: {}", m_state.x_G.x(), m_state.x_G.y(),
                        m_state.x_G.z(), (std::filesystem::path(m_c.output.directory) / "timeseries.csv").string());
   }
@@ -154,6 +159,7 @@ class FlierRun final : public RunKind {
   PhaseLog m_phases;
   dynamics::RigidState m_state;
   dynamics::Wrench m_wrench, m_wrench_before;  ///< at the last two flow levels
+  std::vector<forces::Wrench> m_walls;          ///< each solid's, at the last flow level (about the CM then)
   flow::IterationStats m_stats;
   CapWatch m_cap{m_flow.params()};
   io::CsvWriter *m_csv = nullptr, *m_history = nullptr, *m_forces = nullptr;
@@ -163,11 +169,6 @@ class FlierRun final : public RunKind {
 
 std::unique_ptr<RunKind> make_flier_run(const config::CaseConfig& c, const config::Derived& d,
                                         const std::vector<grid::Block>& blocks) {
-  if (parallel::world_size() > 1) {
-    throw core::InputError(
-        "a flier in the fluid runs on one rank so far (the parallel overset exchange is not built "
-        "yet); run it without mpirun or with -n 1");
-  }
   if (blocks.size() < 2) throw core::InputError("a flier in the fluid needs a background block and the flier's blocks");
   return std::make_unique<FlierRun>(c, d, blocks);
 }

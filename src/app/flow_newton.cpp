@@ -4,6 +4,7 @@
 // the overset coupling is inside J), the LU-SGS sweeps of each block as preconditioner.
 #include <cmath>
 #include <algorithm>
+#include <functional>
 
 #include "freeflight/app/flow_system.hpp"
 #include "freeflight/core/logger.hpp"
@@ -16,7 +17,8 @@ namespace {
 /// The solved unknowns of every block as one vector (block after block) and the residual F at a state.
 class NewtonSystem {
  public:
-  explicit NewtonSystem(std::vector<std::unique_ptr<flow::BlockSolver>>& s) : m_s(s) {}
+  NewtonSystem(std::vector<flow::BlockSolver*> s, std::function<void()> refresh)
+      : m_s(std::move(s)), m_refresh(std::move(refresh)) {}
 
   /// The current state as the base; the blocks' offsets in the vector.
   void keep_base() {
@@ -39,10 +41,10 @@ class NewtonSystem {
       m_s[b]->scaled_residual(f.data() + m_offset[b]);
     }
   }
-  /// The state base + eps dq, refreshed (fringes read donors already set).
+  /// The state base + eps dq, refreshed (receivers from their donors, halos, boundary conditions).
   void set(const double* dq, double eps) {
     for (std::size_t b = 0; b < m_s.size(); ++b) m_s[b]->set_from_base(dq ? dq + m_offset[b] : nullptr, eps);
-    for (auto& s : m_s) s->refresh();
+    m_refresh();
   }
   void precondition(const std::vector<double>& v, std::vector<double>& z) {
     z.resize(size());
@@ -50,7 +52,8 @@ class NewtonSystem {
   }
 
  private:
-  std::vector<std::unique_ptr<flow::BlockSolver>>& m_s;
+  std::vector<flow::BlockSolver*> m_s;
+  std::function<void()> m_refresh;
   std::vector<std::size_t> m_offset;
 };
 
@@ -64,14 +67,15 @@ double dot_all(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 flow::IterationStats FlowSystem::step_newton_krylov(double dt, double t, const Watch& watch) {
-  for (auto& s : m_solvers) s->begin_step(dt, t);
+  const std::vector<flow::BlockSolver*> solvers = local_solvers();
+  for (auto* s : solvers) s->begin_step(dt, t);
   // Not combined with the mass correction yet: updated between Newton steps it drove the fly's step
   // away (docs/method.md, "The fly's step"), so the receivers stay the interpolated values here.
-  m_mass_faces.assign(m_solvers.size(), {});
-  m_mass_delta.assign(m_solvers.size(), 0.0);
-  NewtonSystem sys(m_solvers);
-  std::vector<flow::ResidualScale> scale(m_solvers.size()), probe_scale(m_solvers.size());
-  std::vector<flow::IterationStats> each, probe_each;
+  m_mass_faces.assign(size(), {});
+  m_mass_delta.assign(size(), 0.0);
+  NewtonSystem sys(solvers, [this] { refresh_all(); });
+  std::vector<flow::ResidualScale> scale(solvers.size()), probe_scale(solvers.size());
+  std::vector<flow::IterationStats> each, probe_each, blocks;
   std::vector<double> f0, f, b, dq;
   double peak = 0.0, points = 0.0;
   int evaluations = 0;
@@ -91,13 +95,14 @@ flow::IterationStats FlowSystem::step_newton_krylov(double dt, double t, const W
   while (true) {
     sys.keep_base();
     sys.residual(nullptr, 0.0, f0, each, scale, ++evaluations);
-    all = system_stats(each, evaluations, m_p.beta, peak);
+    all = m_overset ? gather_stats(each, evaluations, peak, &blocks) : system_stats(each, evaluations, m_p.beta, peak);
+    if (!m_overset) blocks = each;
     points = 4.0 * all.points;
     all.converged = all.relative_residual < m_p.residual_drop && all.max_divergence < m_p.divergence_tolerance;
-    if (watch) watch(evaluations, each, all);
+    if (watch) watch(evaluations, blocks, all);
     const int budget = m_p.max_subiterations - evaluations - 1;  // one evaluation kept for the end
     if (all.converged || budget <= 0) break;
-    for (auto& s : m_solvers) s->prepare_preconditioner();
+    for (auto* s : solvers) s->prepare_preconditioner();
     b.resize(f0.size());
     for (std::size_t i = 0; i < f0.size(); ++i) b[i] = -f0[i];
     const flow::KrylovResult k =
@@ -106,7 +111,7 @@ flow::IterationStats FlowSystem::step_newton_krylov(double dt, double t, const W
                          evaluations, k.iterations, k.initial_norm > 0 ? k.final_norm / k.initial_norm : 0.0);
     sys.set(dq.data(), 1.0);
   }
-  for (auto& s : m_solvers) s->end_step();
+  for (auto* s : solvers) s->end_step();
   all.iterations = evaluations;
   return all;
 }

@@ -125,7 +125,7 @@ class FlowRun final : public RunKind {
     line.add("div", st.max_divergence, "{:.2e}");
   }
   std::vector<io::XdmfBlock> write_state(io::SnapshotWriter& w) override { return app::write_state(w, state()); }
-  SnapshotLabel label(std::int64_t, double) const override { return {0.0, "", m_flow.solver(0).time_levels()}; }
+  SnapshotLabel label(std::int64_t, double) const override { return {0.0, "", m_flow.time_levels()}; }
   std::string finish(std::int64_t n, double t) override {
     if (m_steady) {
       const flow::IterationStats& st = m_stats;
@@ -140,6 +140,7 @@ class FlowRun final : public RunKind {
     } else {
       m_cap.report();
     }
+    for (const auto& l : m_flow.load_report()) core::logger().info("{}", l);
     force_rows(n, t, false, true);
     m_probes->write(m_flow, m_steady ? 0 : n, t, false);
     return "";
@@ -155,8 +156,10 @@ class FlowRun final : public RunKind {
   }
   /// Forces on the walls of the solids about the origin: rows of forces.csv and/or log lines.
   void force_rows(std::int64_t n, double t, bool to_csv, bool log_them) {
-    for (std::size_t b : m_flow.solids()) {
-      const forces::Wrench w = m_flow.wall_forces(b, flow::Vec3::Zero());
+    const std::vector<forces::Wrench> walls = m_flow.wall_forces(flow::Vec3::Zero());
+    for (std::size_t m = 0; m < walls.size(); ++m) {
+      const std::size_t b = m_flow.solids()[m];
+      const forces::Wrench& w = walls[m];
       const flow::Vec3 F = w.force();
       if (m_forces && to_csv) {
         m_forces->row({double(n), t, double(b), F.x(), F.y(), F.z(), w.pressure.x(), w.pressure.y(), w.pressure.z(),

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "freeflight/core/error.hpp"
 #include "freeflight/core/logger.hpp"
@@ -74,6 +75,7 @@ flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds) {
   p.krylov_vectors = static_cast<int>(fc.krylov_vectors);
   p.krylov_tolerance = fc.krylov_tolerance;
   p.mass_correction = fc.mass_correction;
+  p.mass_from_receiver_flux = config::mass_correction_rule(fc) == config::MassCorrectionRule::kReceiverFlux;
   p.lusgs_relaxation = fc.lusgs_relaxation;
   p.wall_block_subiterations = static_cast<int>(fc.wall_block_subiterations);
   switch (config::wall_pressure(fc)) {
@@ -107,29 +109,103 @@ FlowSystem::FlowSystem(const config::CaseConfig& c, const std::vector<grid::Bloc
     for (int m = 0; m < 6 && solid; ++m)
       if (roles[m] == overset::Face::kWall) wall = wall < 0 ? m : wall;
     m_wall_face.push_back(wall);
+    const grid::Dims gn = blocks[b].dims();
+    m_global_dims.push_back({gn.ni, gn.nj, gn.nk});
   }
   if (!m_overset) {
     decompose(blocks[0], fbc[0]);
     return;
   }
-  if (parallel::world_size() > 1) {
-    throw core::InputError(fmt::format("this case has {} overset blocks: overset runs work on one rank so far (the "
-                                       "parallel fringe exchange is not built yet); run it without mpirun or with -n 1",
-                                       nb));
-  }
-  for (std::size_t b = 0; b < nb; ++b) {
-    flow::Coupling coupling;
-    coupling.fringe = [this, b](flow::BlockSolver& self) { fill_fringe(b, self); };
-    m_blocks.push_back(std::make_shared<grid::Block>(blocks[b]));
-    m_solvers.push_back(std::make_unique<flow::BlockSolver>(m_blocks.back(), fbc[b], p, coupling));
-    const grid::Dims gn = blocks[b].dims();
-    io::Hyperslab part;
-    part.global = part.count = {gn.ni, gn.nj, gn.nk};
-    m_parts.push_back(part);
-  }
+  for (const auto& b : blocks) m_blocks.push_back(std::make_shared<grid::Block>(b));
+  make_tiles(c, blocks, fbc);
   if (p.newton_krylov && p.mass_correction) {
     core::logger().warn("flow.subiterations = newton_krylov runs these overset blocks without flow.mass_correction (the "
                         "two are not combined yet; docs/method.md, \"The fly's step\"): their sub-iterations may stall");
+  }
+}
+
+/// Overset blocks in tiles: a block that stays where it is, has no axis face and needs no mass
+/// correction is cut along its non-periodic directions into tiles of at most flow.tile_points points;
+/// the others are one tile each. Tiles are placed on the ranks by their work (points times the sweeps
+/// a sub-iteration gives them).
+void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid::Block>& blocks,
+                            const std::vector<std::array<flow::FaceBc, 6>>& fbc) {
+  const std::size_t nb = blocks.size();
+  std::vector<parallel::TileRequest> req(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto& t = m_face_types[b];
+    const config::BlockConfig& bc = c.grid->blocks[b];
+    const bool fixed = !bc.motion && config::attachment(bc) == config::Attachment::kNone;
+    bool axis = false, overset_face = false, open = false;
+    for (int m = 0; m < 6; ++m) {
+      axis = axis || t[m] == flow::BcType::kAxis;
+      overset_face = overset_face || t[m] == flow::BcType::kOverset;
+      open = open || t[m] == flow::BcType::kFarfield || t[m] == flow::BcType::kOutlet;
+    }
+    const bool cut = fixed && !axis && !(overset_face && !open && m_p.mass_correction);
+    req[b].points = m_global_dims[b];
+    for (int d = 0; d < 3; ++d) req[b].splittable[d] = cut && t[2 * d] != flow::BcType::kPeriodic;
+    req[b].work_per_point = m_wall_face[b] >= 0 ? double(m_p.wall_block_subiterations) : 1.0;
+  }
+  m_tiles = parallel::cut_into_tiles(req, c.flow ? c.flow->tile_points : config::FlowConfig{}.tile_points, 4);
+  parallel::place_tiles(m_tiles, parallel::world_size());
+  m_tiles_of_block.assign(nb, {});
+  m_local_of_tile.assign(m_tiles.size(), -1);
+  m_whole.assign(nb, -1);
+  const int me = parallel::world_rank();
+  for (std::size_t t = 0; t < m_tiles.size(); ++t) {
+    const parallel::Tile& tile = m_tiles[t];
+    const auto b = static_cast<std::size_t>(tile.block);
+    m_tiles_of_block[b].push_back(static_cast<int>(t));
+    if (tile.rank != me) continue;
+    const bool whole = tile.points() == static_cast<std::size_t>(blocks[b].dims().points());
+    LocalTile lt;
+    lt.block = b;
+    lt.index = static_cast<int>(t);
+    lt.begin = tile.begin;
+    lt.grid = whole ? m_blocks[b] : std::make_shared<grid::Block>(grid::cut(*m_blocks[b], tile.begin, tile.end));
+    auto faces = fbc[b];
+    for (int m = 0; m < 6; ++m)
+      if (tile.neighbour[m] >= 0) faces[m].type = flow::BcType::kHalo;
+    flow::Coupling coupling;
+    if (!whole) {
+      // A closed domain's pressure reference is the block's, held by one tile.
+      const grid::Dims n = blocks[b].dims();
+      if (const auto ref = flow::BlockSolver::pressure_reference(n, fbc[b])) {
+        coupling.decomposed = true;
+        if (tile.holds(*ref))
+          coupling.pressure_reference = std::array<int, 3>{(*ref)[0] - tile.begin[0], (*ref)[1] - tile.begin[1],
+                                                           (*ref)[2] - tile.begin[2]};
+      }
+    }
+    lt.solver = std::make_unique<flow::BlockSolver>(lt.grid, faces, m_p, coupling);
+    lt.part.global = m_global_dims[b];
+    lt.part.begin = tile.begin;
+    lt.part.count = tile.size();
+    if (whole) m_whole[b] = static_cast<int>(m_local.size());
+    m_local_of_tile[t] = static_cast<int>(m_local.size());
+    m_local.push_back(std::move(lt));
+  }
+  m_halo = std::make_unique<parallel::TileHalo>(m_tiles, blocks[0].ghosts());
+  auto& log = core::logger();
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (m_tiles_of_block[b].size() > 1)
+      log.info("tiles: block '{}' in {} tiles of at most {} points (flow.tile_points)", blocks[b].name(),
+               m_tiles_of_block[b].size(), c.flow ? c.flow->tile_points : config::FlowConfig{}.tile_points);
+  }
+  if (parallel::world_size() > 1) {
+    std::vector<double> load(static_cast<std::size_t>(parallel::world_size()), 0.0);
+    std::vector<std::size_t> points(load.size(), 0);
+    for (const auto& t : m_tiles) load[static_cast<std::size_t>(t.rank)] += t.work, points[static_cast<std::size_t>(t.rank)] += t.points();
+    const double mean = std::accumulate(load.begin(), load.end(), 0.0) / double(load.size());
+    const double most = *std::max_element(load.begin(), load.end());
+    for (std::size_t r = 0; r < load.size(); ++r)
+      log.info("tiles: rank {} solves {} points (work {:.0f})", r, points[r], load[r]);
+    log.info("tiles: {} tiles on {} ranks, work balance {:.1f}% (mean over largest)", m_tiles.size(), load.size(),
+             100.0 * mean / most);
+    if (m_tiles.size() < load.size())
+      log.warn("tiles: {} ranks for {} tiles: {} ranks have nothing to solve (lower flow.tile_points to cut the "
+               "background finer)", load.size(), m_tiles.size(), load.size() - m_tiles.size());
   }
 }
 
@@ -178,13 +254,42 @@ void FlowSystem::decompose(const grid::Block& global, std::array<flow::FaceBc, 6
   }
   m_initial_part = std::make_shared<const grid::Block>(*local);
   m_blocks.push_back(local);
-  m_solvers.push_back(std::make_unique<flow::BlockSolver>(local, faces, m_p, coupling));
-  m_parts.push_back(part);
+  LocalTile lt;
+  lt.grid = local;
+  lt.begin = part.begin;
+  lt.part = part;
+  lt.solver = std::make_unique<flow::BlockSolver>(local, faces, m_p, coupling);
+  m_whole.assign(1, 0);
+  m_local.push_back(std::move(lt));
+}
+
+std::vector<flow::BlockSolver*> FlowSystem::local_solvers() const {
+  std::vector<flow::BlockSolver*> out;
+  for (const auto& t : m_local) out.push_back(t.solver.get());
+  return out;
+}
+
+const flow::BlockSolver& FlowSystem::block_solver(std::size_t b) const {
+  if (b >= m_whole.size() || m_whole[b] < 0) {
+    throw core::Error(core::ExitCode::kInternal,
+                      fmt::format("block '{}' is not solved whole on this rank (a bug)", m_blocks.at(b)->name()));
+  }
+  return *m_local[static_cast<std::size_t>(m_whole[b])].solver;
+}
+
+flow::BlockSolver& FlowSystem::block_solver(std::size_t b) {
+  return const_cast<flow::BlockSolver&>(static_cast<const FlowSystem&>(*this).block_solver(b));
+}
+
+int FlowSystem::time_levels() const {
+  double levels = m_local.empty() ? 0.0 : double(m_local[0].solver->time_levels());
+  parallel::max_all(&levels, 1);
+  return static_cast<int>(levels);
 }
 
 void FlowSystem::moved(const std::string& when) {
-  for (std::size_t b = 0; b < size(); ++b)
-    if (m_blocks[b]->moving()) m_solvers[b]->update_geometry();
+  for (auto& t : m_local)
+    if (t.grid->moving()) t.solver->update_geometry();
   connect(when);
 }
 
@@ -213,12 +318,26 @@ void FlowSystem::rebuild_connectivity(const std::string& when) {
                     "(docs/overset.md)",
                     when, m_conn.problems.size(), list));
   }
-  for (std::size_t n = 0; n < size(); ++n) m_solvers[n]->iblank() = m_conn.iblank[n];
-  for (const auto& r : m_conn.revived) {
-    const flow::BlockSolver& d = *m_solvers[static_cast<std::size_t>(r.donor.block)];
-    m_solvers[static_cast<std::size_t>(r.block)]->set_point_all_levels(
-        r.point[0], r.point[1], r.point[2],
-        overset::interpolate(r.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
+  // Each tile's iblank is its box of the block's (ghost layers included).
+  for (auto& t : m_local) {
+    const grid::Block& whole = *m_blocks[t.block];
+    const grid::Block& g = *t.grid;
+    std::vector<std::int8_t>& ib = t.solver->iblank();
+    const int gh = g.ghosts();
+    const grid::Dims n = g.dims();
+    for (int k = -gh; k < n.nk + gh; ++k)
+      for (int j = -gh; j < n.nj + gh; ++j)
+        for (int i = -gh; i < n.ni + gh; ++i)
+          ib[g.index(i, j, k)] = m_conn.iblank[t.block][whole.index(i + t.begin[0], j + t.begin[1], k + t.begin[2])];
+  }
+  m_routes = routes(m_conn.receivers);
+  const std::vector<Route> revived = routes(m_conn.revived);
+  const std::vector<flow::State> values = donor_values(revived);
+  for (std::size_t r = 0; r < revived.size(); ++r) {
+    const int l = m_local_of_tile[static_cast<std::size_t>(revived[r].to)];
+    if (l < 0) continue;
+    const auto& p = revived[r].point;
+    m_local[static_cast<std::size_t>(l)].solver->set_point_all_levels(p[0], p[1], p[2], values[r]);
   }
   auto& log = core::logger();
   if (first) {
@@ -232,15 +351,133 @@ void FlowSystem::rebuild_connectivity(const std::string& when) {
   }
 }
 
-void FlowSystem::fill_fringe(std::size_t b, flow::BlockSolver& self) const {
-  if (m_conn.first.empty()) return;
-  for (std::size_t r = m_conn.first[b]; r < m_conn.first[b + 1]; ++r) {
-    const auto& rec = m_conn.receivers[r];
-    const flow::BlockSolver& d = *m_solvers[static_cast<std::size_t>(rec.donor.block)];
-    self.set_point(rec.point[0], rec.point[1], rec.point[2],
-                   overset::interpolate(rec.donor, [&](int i, int j, int k) { return d.q(i, j, k); }));
+std::vector<FlowSystem::Route> FlowSystem::routes(const std::vector<overset::Receiver>& list) const {
+  auto tile_of = [&](int block, const std::array<int, 3>& p) {
+    for (int t : m_tiles_of_block[static_cast<std::size_t>(block)])
+      if (m_tiles[static_cast<std::size_t>(t)].holds(p)) return t;
+    return m_tiles_of_block[static_cast<std::size_t>(block)].front();  // not reached: every point is in a tile
+  };
+  std::vector<Route> out(list.size());
+  for (std::size_t r = 0; r < list.size(); ++r) {
+    const overset::Receiver& rec = list[r];
+    Route& route = out[r];
+    route.to = tile_of(rec.block, rec.point);
+    route.from = tile_of(rec.donor.block, rec.donor.nodes[0]);
+    const parallel::Tile& to = m_tiles[static_cast<std::size_t>(route.to)];
+    const parallel::Tile& from = m_tiles[static_cast<std::size_t>(route.from)];
+    route.donor = rec.donor;
+    for (int a = 0; a < 3; ++a) {
+      route.point[a] = rec.point[a] - to.begin[a];
+      for (auto& node : route.donor.nodes) node[a] -= from.begin[a];
+    }
   }
-  apply_mass_correction(b, self);
+  return out;
+}
+
+std::vector<flow::State> FlowSystem::donor_values(const std::vector<Route>& routes) const {
+  const int me = parallel::world_rank();
+  const auto ranks = static_cast<std::size_t>(parallel::world_size());
+  std::vector<std::vector<double>> send(ranks), recv(ranks);
+  std::vector<flow::State> out(routes.size(), flow::State::Zero());
+  auto rank_of = [&](int t) { return m_tiles[static_cast<std::size_t>(t)].rank; };
+  for (std::size_t r = 0; r < routes.size(); ++r) {
+    const Route& route = routes[r];
+    const int from = rank_of(route.from), to = rank_of(route.to);
+    if (from != me) {
+      if (to == me) recv[static_cast<std::size_t>(from)].resize(recv[static_cast<std::size_t>(from)].size() + 4);
+      continue;
+    }
+    const flow::BlockSolver& d = *m_local[static_cast<std::size_t>(m_local_of_tile[static_cast<std::size_t>(route.from)])].solver;
+    const flow::State q = overset::interpolate(route.donor, [&](int i, int j, int k) { return d.q(i, j, k); });
+    if (to == me) {
+      out[r] = q;
+    } else {
+      auto& buf = send[static_cast<std::size_t>(to)];
+      buf.insert(buf.end(), q.data(), q.data() + 4);
+    }
+  }
+  if (ranks == 1) return out;
+  parallel::exchange_buffers(send, recv);
+  std::vector<std::size_t> at(ranks, 0);
+  for (std::size_t r = 0; r < routes.size(); ++r) {
+    const int from = rank_of(routes[r].from), to = rank_of(routes[r].to);
+    if (from == me || to != me) continue;
+    const auto& buf = recv[static_cast<std::size_t>(from)];
+    std::size_t& m = at[static_cast<std::size_t>(from)];
+    out[r] = flow::State(buf[m], buf[m + 1], buf[m + 2], buf[m + 3]);
+    m += 4;
+  }
+  return out;
+}
+
+void FlowSystem::exchange_halos() {
+  if (!m_halo) return;
+  std::vector<std::vector<std::vector<double>*>> arrays(m_tiles.size());
+  for (auto& t : m_local) arrays[static_cast<std::size_t>(t.index)] = t.solver->state_arrays();
+  m_halo->exchange(arrays);
+}
+
+void FlowSystem::refresh_all() {
+  if (!m_overset) {
+    for (auto& t : m_local) t.solver->refresh();
+    return;
+  }
+  const std::vector<flow::State> values = donor_values(m_routes);
+  for (std::size_t r = 0; r < m_routes.size(); ++r) {
+    const int l = m_local_of_tile[static_cast<std::size_t>(m_routes[r].to)];
+    if (l < 0) continue;
+    const auto& p = m_routes[r].point;
+    m_local[static_cast<std::size_t>(l)].solver->set_point(p[0], p[1], p[2], values[r]);
+  }
+  for (std::size_t b = 0; b < size(); ++b)
+    if (m_whole[b] >= 0) apply_mass_correction(b, *m_local[static_cast<std::size_t>(m_whole[b])].solver);
+  exchange_halos();
+  for (auto& t : m_local) t.solver->refresh();
+}
+
+void FlowSystem::restored() {
+  if (!m_overset) return;
+  exchange_halos();
+  for (auto& t : m_local) t.solver->refresh();
+}
+
+std::vector<std::string> FlowSystem::load_report() const {
+  const auto ranks = static_cast<std::size_t>(parallel::world_size());
+  if (!m_overset || ranks == 1) return {};
+  constexpr int kSlot = 5;  // points, receivers set here, receiver values from other ranks, halo values in, tiles
+  std::vector<double> slots(kSlot * ranks, 0.0);
+  const int me = parallel::world_rank();
+  double* s = slots.data() + kSlot * static_cast<std::size_t>(me);
+  for (const auto& lt : m_local) s[0] += double(lt.part.size()), s[4] += 1.0;
+  for (const auto& r : m_routes) {
+    if (m_tiles[static_cast<std::size_t>(r.to)].rank != me) continue;
+    s[1] += 1.0;
+    if (m_tiles[static_cast<std::size_t>(r.from)].rank != me) s[2] += 4.0;
+  }
+  const int g = m_blocks[0]->ghosts();
+  for (const auto& lt : m_local) {
+    const parallel::Tile& t = m_tiles[static_cast<std::size_t>(lt.index)];
+    const auto n = t.size();
+    for (int f = 0; f < 6; ++f) {
+      if (t.neighbour[f] < 0 || m_tiles[static_cast<std::size_t>(t.neighbour[f])].rank == me) continue;
+      const int d = f / 2;
+      s[3] += 4.0 * g * double(n[(d + 1) % 3] + 2 * g) * double(n[(d + 2) % 3] + 2 * g);
+    }
+  }
+  parallel::sum_all(slots.data(), static_cast<int>(slots.size()));
+  std::vector<std::string> out;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    const double* v = slots.data() + kSlot * r;
+    out.push_back(fmt::format("load: rank {}: {:.0f} tiles, {:.0f} points, {:.0f} fringe receivers; per sub-iteration "
+                              "{:.0f} receiver values and {:.0f} halo values from other ranks",
+                              r, v[4], v[0], v[1], v[2], v[3]));
+  }
+  return out;
+}
+
+void FlowSystem::agree(const std::string& what) const {
+  const std::string message = parallel::first_message(what);
+  if (!message.empty()) throw core::DivergedError(message);
 }
 
 /// A block with overset faces and no far-field or outlet face (walls, axes, periodic, slip and inlet faces fix
@@ -251,7 +488,7 @@ void FlowSystem::fill_fringe(std::size_t b, flow::BlockSolver& self) const {
 /// fly's step"). The correction takes a uniform normal velocity off the receivers on its overset faces
 /// (the face plane and the two planes inside it) so that the block's continuity residuals sum to zero.
 void FlowSystem::setup_mass_correction() {
-  const std::size_t nb = m_solvers.size();
+  const std::size_t nb = size();
   m_mass_faces.assign(nb, {});
   m_mass_area.assign(nb, 0.0);
   m_mass_delta.assign(nb, 0.0);
@@ -264,7 +501,8 @@ void FlowSystem::setup_mass_correction() {
       if (t == flow::BcType::kOverset) faces.push_back(m);
       if (t == flow::BcType::kFarfield || t == flow::BcType::kOutlet) open = true;  // where mass may leave
     }
-    if (open || faces.empty()) continue;
+    if (open || faces.empty() || m_whole[b] < 0) continue;  // blocks that need it are whole (make_tiles)
+    const flow::BlockSolver& s = *m_local[static_cast<std::size_t>(m_whole[b])].solver;
     const grid::Block& g = *m_blocks[b];
     const grid::Dims n = g.dims();
     const int ext[3] = {n.ni, n.nj, n.nk};
@@ -279,7 +517,7 @@ void FlowSystem::setup_mass_correction() {
             bool seam = false;  // a periodic seam's second copy counted once
             for (int e = 0; e < 3; ++e)
               seam = seam || (e != d && idx[e] == ext[e] - 1 && m_face_types[b][2 * e] == flow::BcType::kPeriodic);
-            if (!seam) area += m_solvers[b]->area_vector(d, i, j, k).norm();
+            if (!seam) area += s.area_vector(d, i, j, k).norm();
           }
     }
     m_mass_faces[b] = faces;
@@ -288,9 +526,10 @@ void FlowSystem::setup_mass_correction() {
 }
 
 void FlowSystem::update_mass_correction() {
+  if (m_p.mass_from_receiver_flux) return;  // set from the receivers at every refresh
   for (std::size_t b = 0; b < m_mass_faces.size(); ++b) {
     if (m_mass_faces[b].empty()) continue;
-    const flow::BlockSolver& s = *m_solvers[b];
+    const flow::BlockSolver& s = *m_local[static_cast<std::size_t>(m_whole[b])].solver;
     double net = 0.0;
     for (std::size_t p = 0; p < m_blocks[b]->size(); ++p)
       if (s.solved(p)) net += s.residual()[0][p];
@@ -298,8 +537,43 @@ void FlowSystem::update_mass_correction() {
   }
 }
 
-void FlowSystem::apply_mass_correction(std::size_t b, flow::BlockSolver& self) const {
-  if (m_mass_faces.size() <= b || m_mass_delta[b] == 0.0) return;
+/// The uniform normal velocity that makes the receivers' volume flux (relative to the grid) through
+/// the block's inner receiver plane of its overset faces zero: a function of the interpolated
+/// receivers alone, so the converged state does not depend on the iteration's path.
+double FlowSystem::receiver_flux_delta(std::size_t b, const flow::BlockSolver& self) const {
+  const grid::Block& g = *m_blocks[b];
+  const grid::Dims n = g.dims();
+  const int ext[3] = {n.ni, n.nj, n.nk};
+  const auto& xt = g.velocity();
+  double flux = 0.0, area = 0.0;
+  for (int face : m_mass_faces[b]) {
+    const int d = face / 2;
+    const double sign = face % 2 ? 1.0 : -1.0;  // the outward normal
+    const int plane = face % 2 ? ext[d] - 2 : 1;
+    for (int k = 0; k < n.nk; ++k)
+      for (int j = 0; j < n.nj; ++j)
+        for (int i = 0; i < n.ni; ++i) {
+          const int idx[3] = {i, j, k};
+          if (idx[d] != plane) continue;
+          bool seam = false;  // a periodic seam's second copy counted once
+          for (int e = 0; e < 3; ++e)
+            seam = seam || (e != d && idx[e] == ext[e] - 1 && m_face_types[b][2 * e] == flow::BcType::kPeriodic);
+          if (seam) continue;
+          const std::size_t p = g.index(i, j, k);
+          const flow::Vec3 S = sign * self.area_vector(d, i, j, k);
+          flow::Vec3 u = self.q(i, j, k).segment<3>(1);
+          if (!xt[0].empty()) u -= flow::Vec3(xt[0][p], xt[1][p], xt[2][p]);
+          flux += u.dot(S);
+          area += S.norm();
+        }
+  }
+  return area > 0 ? flux / area : 0.0;
+}
+
+void FlowSystem::apply_mass_correction(std::size_t b, flow::BlockSolver& self) {
+  if (m_mass_faces.size() <= b || m_mass_faces[b].empty()) return;
+  if (m_p.mass_from_receiver_flux) m_mass_delta[b] = receiver_flux_delta(b, self);
+  if (m_mass_delta[b] == 0.0) return;
   const grid::Block& g = *m_blocks[b];
   const grid::Dims n = g.dims();
   const int ext[3] = {n.ni, n.nj, n.nk};
@@ -321,30 +595,82 @@ void FlowSystem::apply_mass_correction(std::size_t b, flow::BlockSolver& self) c
 }
 
 void FlowSystem::initialize(const std::function<void(flow::BlockSolver&)>& set) {
-  // Overset blocks twice: the second pass fills each block's receivers from donors already set.
-  for (int pass = 0; pass < (m_overset ? 2 : 1); ++pass)
-    for (auto& s : m_solvers) set(*s);
+  for (auto& t : m_local) set(*t.solver);
+  // Overset: twice, so that receivers whose donor cells hold receivers see them set.
+  for (int pass = 0; pass < (m_overset ? 2 : 0); ++pass) refresh_all();
 }
 
-/// One pseudo-time iteration of every block (block after block, each reading its donors' latest values):
-/// per equation the largest RMS, the largest |div u|, and the system's norm (every solved point of every
-/// block in one L2) relative to its peak `peak` (updated).
+/// One pseudo-time iteration of every tile (each reading its receivers and ghost layers as the last
+/// exchange left them), then the exchange: per equation the largest RMS over the blocks, the largest
+/// |div u|, and the system's norm (every solved point of every block in one L2) relative to its peak
+/// `peak` (updated). Tiles do not read each other's updates within an iteration, so where they are
+/// solved does not change the result.
 flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak,
                                                 std::vector<flow::IterationStats>* each) {
-  std::vector<flow::IterationStats> own;
-  std::vector<flow::IterationStats>& stats = each ? *each : own;
-  stats.clear();
-  for (std::size_t b = 0; b < m_solvers.size(); ++b) {
-    stats.push_back(m_solvers[b]->subiteration(it, scale[b]));
-    // A body-fitted block repeats its sub-iteration with its receivers held (flow.wall_block_subiterations);
-    // the norms are the first one's, the blow-up check runs on each.
-    const int repeats = m_overset && m_wall_face[b] >= 0 ? m_p.wall_block_subiterations : 1;
-    for (int extra = 1; extra < repeats; ++extra) {
-      flow::ResidualScale own_scale = scale[b];
-      m_solvers[b]->subiteration(it, own_scale);
+  std::vector<flow::IterationStats> local;
+  std::string failure;
+  for (std::size_t t = 0; t < m_local.size() && failure.empty(); ++t) {
+    try {
+      flow::BlockSolver& s = *m_local[t].solver;
+      local.push_back(s.subiteration(it, scale[t]));
+      // A body-fitted block repeats its sub-iteration with its receivers held (flow.wall_block_subiterations);
+      // the norms are the first one's, the blow-up check runs on each.
+      const int repeats = m_overset && m_wall_face[m_local[t].block] >= 0 ? m_p.wall_block_subiterations : 1;
+      for (int extra = 1; extra < repeats; ++extra) {
+        flow::ResidualScale own_scale = scale[t];
+        s.subiteration(it, own_scale);
+      }
+    } catch (const core::DivergedError& e) {
+      failure = e.what();
     }
   }
-  return system_stats(stats, it, m_p.beta, peak);
+  if (!m_overset) {
+    if (!failure.empty()) throw core::DivergedError(failure);
+    if (each) *each = local;
+    return system_stats(local, it, m_p.beta, peak);
+  }
+  agree(failure);
+  refresh_all();
+  return gather_stats(local, it, peak, each);
+}
+
+/// The blocks' stats from their tiles' (on every rank, the same numbers at any rank count), and the
+/// system's.
+flow::IterationStats FlowSystem::gather_stats(const std::vector<flow::IterationStats>& local, int it, double& peak,
+                                              std::vector<flow::IterationStats>* each) const {
+  constexpr int kSlot = 9;  // points, 4 sums of squares, max |div u|, where (block indices)
+  std::vector<double> slots(kSlot * m_tiles.size(), 0.0);
+  for (std::size_t t = 0; t < local.size(); ++t) {
+    const LocalTile& lt = m_local[t];
+    const flow::IterationStats& st = local[t];
+    double* s = slots.data() + kSlot * static_cast<std::size_t>(lt.index);
+    s[0] = st.points;
+    for (int v = 0; v < 4; ++v) s[1 + v] = st.residual[v] * st.residual[v] * st.points;
+    s[5] = st.max_divergence;
+    for (int a = 0; a < 3; ++a) s[6 + a] = st.worst[a] + lt.begin[a];
+  }
+  parallel::sum_all(slots.data(), static_cast<int>(slots.size()));  // one rank's value per slot: exact
+  std::vector<flow::IterationStats> blocks(size());
+  for (std::size_t b = 0; b < size(); ++b) {
+    flow::IterationStats& st = blocks[b];
+    const auto& tiles = m_tiles_of_block[b];
+    std::array<double, 4> sums{};
+    for (std::size_t m = 0; m < tiles.size(); ++m) {
+      const double* s = slots.data() + kSlot * static_cast<std::size_t>(tiles[m]);
+      st.points += s[0];
+      for (int v = 0; v < 4; ++v) sums[v] += s[1 + v];
+      if (m == 0 || s[5] > st.max_divergence)
+        st.max_divergence = s[5], st.worst = {int(s[6]), int(s[7]), int(s[8])};
+    }
+    // A whole block's RMS as its solver computed it; a tiled block's from its tiles' sums.
+    const double* first = slots.data() + kSlot * static_cast<std::size_t>(tiles[0]);
+    for (int v = 0; v < 4; ++v)
+      st.residual[v] = tiles.size() == 1 ? std::sqrt(first[1 + v] / std::max(first[0], 1.0))
+                                         : std::sqrt(sums[v] / std::max(st.points, 1.0));
+    st.iterations = it;
+  }
+  if (each) *each = blocks;
+  return system_stats(blocks, it, m_p.beta, peak);
 }
 
 void CapWatch::record(const flow::IterationStats& st, const std::string& what) {
@@ -388,10 +714,10 @@ flow::IterationStats system_stats(const std::vector<flow::IterationStats>& each,
 
 flow::IterationStats FlowSystem::step(double dt, double t, const Watch& watch) {
   if (m_p.newton_krylov) return step_newton_krylov(dt, t, watch);
-  if (m_solvers.size() == 1 && !watch) return m_solvers[0]->step(dt, t);
-  for (auto& s : m_solvers) s->begin_step(dt, t);
+  if (!m_overset && !watch) return m_local[0].solver->step(dt, t);
+  for (auto& lt : m_local) lt.solver->begin_step(dt, t);
   setup_mass_correction();  // at every step: the faces' area where the blocks are now, the correction 0
-  std::vector<flow::ResidualScale> scale(m_solvers.size());
+  std::vector<flow::ResidualScale> scale(m_local.size());
   std::vector<flow::IterationStats> each;
   double peak = 0.0;
   flow::IterationStats all;
@@ -402,14 +728,14 @@ flow::IterationStats FlowSystem::step(double dt, double t, const Watch& watch) {
     if (watch) watch(it, each, all);
     if (all.converged) break;
   }
-  for (auto& s : m_solvers) s->end_step();
+  for (auto& lt : m_local) lt.solver->end_step();
   return all;
 }
 
 void FlowSystem::begin_steady() {
-  for (auto& s : m_solvers) s->begin_steady();
+  for (auto& lt : m_local) lt.solver->begin_steady();
   setup_mass_correction();
-  m_steady_scale.assign(m_solvers.size(), {});
+  m_steady_scale.assign(m_local.size(), {});
   m_steady_peak = 0.0;
 }
 
@@ -422,18 +748,56 @@ flow::IterationStats FlowSystem::iterate(int it, double tolerance) {
 }
 
 void FlowSystem::check_finite(const std::string& when) const {
-  for (const auto& s : m_solvers) s->check_finite(when);
+  std::string failure;
+  try {
+    for (const auto& lt : m_local) lt.solver->check_finite(when);
+  } catch (const core::DivergedError& e) {
+    failure = e.what();
+  }
+  if (!m_overset) {
+    if (!failure.empty()) throw core::DivergedError(failure);
+    return;
+  }
+  agree(failure);
 }
 
 double FlowSystem::kinetic_energy() const {
+  if (!m_overset) {
+    double ke = m_local[0].solver->kinetic_energy();
+    parallel::sum_all(&ke, 1);
+    return ke;
+  }
+  // One slot per tile, summed in tile order: the same at any rank count.
+  std::vector<double> slots(m_tiles.size(), 0.0);
+  for (const auto& lt : m_local) slots[static_cast<std::size_t>(lt.index)] = lt.solver->kinetic_energy();
+  parallel::sum_all(slots.data(), static_cast<int>(slots.size()));
   double ke = 0.0;
-  for (const auto& s : m_solvers) ke += s->kinetic_energy();
-  parallel::sum_all(&ke, 1);
+  for (double v : slots) ke += v;
   return ke;
 }
 
-forces::Wrench FlowSystem::wall_forces(std::size_t b, const flow::Vec3& about) const {
-  return forces::integrate(*m_solvers[b], m_wall_face[b], m_p.nu, about);
+std::vector<forces::Wrench> FlowSystem::wall_forces(const flow::Vec3& about) const {
+  constexpr int kSlot = 10;
+  std::vector<double> slots(kSlot * m_solids.size(), 0.0);
+  for (std::size_t m = 0; m < m_solids.size(); ++m) {
+    const std::size_t b = m_solids[m];
+    if (m_whole[b] < 0) continue;  // solved on another rank (a solid's block is never cut)
+    const forces::Wrench w =
+        forces::integrate(*m_local[static_cast<std::size_t>(m_whole[b])].solver, m_wall_face[b], m_p.nu, about);
+    double* s = slots.data() + kSlot * m;
+    for (int a = 0; a < 3; ++a) s[a] = w.pressure[a], s[3 + a] = w.viscous[a], s[6 + a] = w.torque[a];
+    s[9] = w.area;
+  }
+  if (m_overset) parallel::sum_all(slots.data(), static_cast<int>(slots.size()));  // one rank per slot: exact
+  std::vector<forces::Wrench> out(m_solids.size());
+  for (std::size_t m = 0; m < m_solids.size(); ++m) {
+    const double* s = slots.data() + kSlot * m;
+    out[m].pressure = flow::Vec3(s[0], s[1], s[2]);
+    out[m].viscous = flow::Vec3(s[3], s[4], s[5]);
+    out[m].torque = flow::Vec3(s[6], s[7], s[8]);
+    out[m].area = s[9];
+  }
+  return out;
 }
 
 Locator FlowSystem::locator() const {
@@ -462,7 +826,7 @@ Locator FlowSystem::locator() const {
       for (std::size_t n = 0; n < size(); ++n) cache->finders.emplace_back(overset::BlockView{m_blocks[n].get(), m_roles[n]});
       cache->generation = m_generation;
     }
-    std::optional<std::pair<int, overset::Donor>> best;
+    std::optional<overset::Receiver> best;
     for (std::size_t n = 0; n < size(); ++n) {
       auto d = cache->finders[n].find(x);
       if (!d) continue;
@@ -474,9 +838,17 @@ Locator FlowSystem::locator() const {
         vol += b.volume(q[0], q[1], q[2]);
       }
       d->volume = vol / 8.0;
-      if (!hole && (!best || d->volume < best->second.volume)) best = std::make_pair(static_cast<int>(n), *d);
+      d->block = static_cast<int>(n);
+      if (!hole && (!best || d->volume < best->donor.volume)) best = overset::Receiver{0, {0, 0, 0}, *d};
     }
-    return best;
+    if (!best) return std::nullopt;
+    // This rank's tile that holds the cell, if any.
+    best->block = best->donor.block;
+    best->point = best->donor.nodes[0];
+    const Route r = routes({*best})[0];
+    const int l = m_local_of_tile[static_cast<std::size_t>(r.from)];
+    if (l < 0) return std::nullopt;
+    return std::make_pair(l, r.donor);
   };
 }
 

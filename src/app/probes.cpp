@@ -30,7 +30,7 @@ std::vector<flow::State> Sampler::sample(const FlowSystem& f) {
   for (std::size_t m = 0; m < m_points.size(); ++m) {
     if (-m_owner[m] != parallel::world_rank() || !m_cells[m]) continue;
     const auto& [b, donor] = *m_cells[m];
-    const flow::BlockSolver& bs = f.solver(static_cast<std::size_t>(b));
+    const flow::BlockSolver& bs = f.tile_solver(static_cast<std::size_t>(b));
     const flow::State q = overset::interpolate(donor, [&](int i, int j, int k) { return bs.q(i, j, k); });
     for (int v = 0; v < 4; ++v) values[4 * m + v] = q[v];
   }

@@ -41,31 +41,56 @@ void write_body(io::SnapshotWriter& out, const RunState& s) {
   }
 }
 
+/// Block b's datasets: every tile this rank solves writes its part.
 std::vector<io::XdmfBlock> write_blocks(io::SnapshotWriter& w, const FlowSystem& f) {
   std::vector<io::XdmfBlock> xdmf;
   for (std::size_t n = 0; n < f.size(); ++n) {
-    const flow::BlockSolver& s = f.solver(n);
-    const io::Hyperslab& part = f.part(n);
-    const grid::Block& b = f.block(n);
-    const std::string g = "blocks/" + b.name();
-    w.field(g, "x", part, grid::real_points(b, b.x()), "L_ref");
-    w.field(g, "y", part, grid::real_points(b, b.y()), "L_ref");
-    w.field(g, "z", part, grid::real_points(b, b.z()), "L_ref");
-    for (int c = 0; c < 4; ++c) {
-      w.field(g, kVar[c], part, s.real_values(0, c), kVarUnits[c]);
-      w.field(g, std::string(kVar[c]) + "_previous", part, s.real_values(1, c), kVarUnits[c]);
+    std::vector<io::Hyperslab> parts;
+    std::vector<std::size_t> tiles;
+    for (std::size_t t = 0; t < f.tiles(); ++t)
+      if (f.tile(t).block == n) tiles.push_back(t), parts.push_back(f.tile(t).part);
+    const std::string g = "blocks/" + f.block(n).name();
+    const std::array<int, 3> global = f.global_dims(n);
+    auto put = [&](const std::string& name, const std::string& units, auto&& values_of) {
+      std::vector<std::vector<double>> data;
+      for (std::size_t t : tiles) data.push_back(values_of(f.tile(t)));
+      std::vector<const std::vector<double>*> ptr;
+      for (const auto& d : data) ptr.push_back(&d);
+      w.fields(g, name, global, parts, ptr, units);
+    };
+    const char* xyz = "xyz";
+    for (int c = 0; c < 3; ++c) {
+      put(std::string(1, xyz[c]), "L_ref", [&](const LocalTile& lt) {
+        const grid::Block& b = *lt.grid;
+        return grid::real_points(b, c == 0 ? b.x() : (c == 1 ? b.y() : b.z()));
+      });
     }
-    std::vector<std::int8_t> ib;
-    ib.reserve(part.size());
-    for (int k = 0; k < b.dims().nk; ++k)
-      for (int j = 0; j < b.dims().nj; ++j)
-        for (int i = 0; i < b.dims().ni; ++i) ib.push_back(s.iblank()[b.index(i, j, k)]);
-    w.field(g, "iblank", part, ib, "1 field point, 0 hole, -1 fringe receiver");
-    const auto vort = s.vorticity();
-    for (int c = 0; c < 3; ++c) w.field(g, fmt::format("vorticity_{}", "xyz"[c]), part, vort[c], "u_ref / L_ref");
+    for (int c = 0; c < 4; ++c) {
+      put(kVar[c], kVarUnits[c], [&](const LocalTile& lt) { return lt.solver->real_values(0, c); });
+      put(std::string(kVar[c]) + "_previous", kVarUnits[c], [&](const LocalTile& lt) { return lt.solver->real_values(1, c); });
+    }
+    std::vector<std::vector<std::int8_t>> ib;
+    for (std::size_t t : tiles) {
+      const grid::Block& b = *f.tile(t).grid;
+      auto& v = ib.emplace_back();
+      v.reserve(f.tile(t).part.size());
+      for (int k = 0; k < b.dims().nk; ++k)
+        for (int j = 0; j < b.dims().nj; ++j)
+          for (int i = 0; i < b.dims().ni; ++i) v.push_back(f.tile(t).solver->iblank()[b.index(i, j, k)]);
+    }
+    std::vector<const std::vector<std::int8_t>*> ibp;
+    for (const auto& v : ib) ibp.push_back(&v);
+    w.fields(g, "iblank", global, parts, ibp, "1 field point, 0 hole, -1 fringe receiver");
+    std::vector<std::array<std::vector<double>, 3>> vort;
+    for (std::size_t t : tiles) vort.push_back(f.tile(t).solver->vorticity());
+    for (int c = 0; c < 3; ++c) {
+      std::vector<const std::vector<double>*> ptr;
+      for (const auto& v : vort) ptr.push_back(&v[c]);
+      w.fields(g, fmt::format("vorticity_{}", "xyz"[c]), global, parts, ptr, "u_ref / L_ref");
+    }
     io::XdmfBlock xb;
-    xb.name = b.name();
-    xb.dims = part.global;
+    xb.name = f.block(n).name();
+    xb.dims = global;
     xb.scalars = {"p", "iblank"};
     xb.vectors = {{"velocity", {"u", "v", "w"}}, {"vorticity", {"vorticity_x", "vorticity_y", "vorticity_z"}}};
     xdmf.push_back(xb);
@@ -106,13 +131,22 @@ void read_flow_state(const io::SnapshotReader& r, const RunState& s) {
   FlowSystem& f = *s.flow;
   for (std::size_t b = 0; b < f.size(); ++b) {
     const std::string g = "blocks/" + f.block(b).name();
-    std::array<std::vector<double>, 4> current, previous;
+    std::vector<io::Hyperslab> parts;
+    std::vector<std::size_t> tiles;
+    for (std::size_t t = 0; t < f.tiles(); ++t)
+      if (f.tile(t).block == b) tiles.push_back(t), parts.push_back(f.tile(t).part);
+    std::array<std::vector<std::vector<double>>, 4> current, previous;
     for (int v = 0; v < 4; ++v) {
-      current[v] = r.field(g, kVar[v], f.part(b));
-      previous[v] = r.field(g, std::string(kVar[v]) + "_previous", f.part(b));
+      current[v] = r.fields(g, kVar[v], parts);
+      previous[v] = r.fields(g, std::string(kVar[v]) + "_previous", parts);
     }
-    f.solver(b).restore(current, previous, r.info().time_levels, r.info().time);
+    for (std::size_t m = 0; m < tiles.size(); ++m) {
+      std::array<std::vector<double>, 4> now, before;
+      for (int v = 0; v < 4; ++v) now[v] = std::move(current[v][m]), before[v] = std::move(previous[v][m]);
+      f.tile_solver(tiles[m]).restore(now, before, r.info().time_levels, r.info().time);
+    }
   }
+  f.restored();
 }
 
 io::SnapshotInfo snapshot_info(const config::CaseConfig& c, std::int64_t step, double time, double dt, double cycle,

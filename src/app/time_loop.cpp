@@ -186,9 +186,17 @@ int Loop::run(const std::string& restart) {
   }
   const double wall = core::wall_seconds() - wall0;
   log.info("done: {} steps in {:.3f} s wall{}", n, wall, details.empty() ? "" : "; " + details);
-  double peak = core::peak_resident_bytes();
-  parallel::max_all(&peak, 1);
+  // Peak resident memory of every rank (from the OS), in one slot per rank.
+  std::vector<double> peaks(static_cast<std::size_t>(parallel::world_size()), 0.0);
+  peaks[static_cast<std::size_t>(parallel::world_rank())] = core::peak_resident_bytes();
+  parallel::sum_all(peaks.data(), static_cast<int>(peaks.size()));
+  const double peak = *std::max_element(peaks.begin(), peaks.end());
   if (peak > 0) log.info("peak resident memory {:.1f} MiB (the largest rank)", peak / (1024.0 * 1024.0));
+  if (peak > 0 && peaks.size() > 1) {
+    std::string list;
+    for (double v : peaks) list += fmt::format("{}{:.1f}", list.empty() ? "" : ", ", v / (1024.0 * 1024.0));
+    log.info("peak resident memory per rank: {} MiB", list);
+  }
   for (const auto& l : m_timers.report(wall)) log.info("{}", l);
   return 0;
 }

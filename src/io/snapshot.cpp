@@ -196,40 +196,81 @@ void SnapshotWriter::info(const SnapshotInfo& in) {
   put_number(f, "ranks", static_cast<long long>(in.ranks));
 }
 
+/// The number of rounds of collective reads or writes when each rank has `parts` parts.
+int rounds(std::size_t parts) {
+  int n = static_cast<int>(parts);
+  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return n;
+}
+
+/// Part m of `parts`, or an empty part of the same dataset.
+Hyperslab part_or_none(const std::vector<Hyperslab>& parts, std::size_t m, const std::array<int, 3>& global) {
+  if (m < parts.size()) return parts[m];
+  Hyperslab none;
+  none.global = global;
+  return none;
+}
+
 template <class T>
-static void write_field(hid_t group, const std::string& where, const std::string& name, const Hyperslab& part,
-                        const std::vector<T>& local, const std::string& units) {
-  if (local.size() != part.size()) {
-    throw core::IoError(fmt::format("snapshot field {}/{}: {} values for a part of {} points (a bug)", where, name,
-                                    local.size(), part.size()));
-  }
+static void write_field(hid_t group, const std::string& where, const std::string& name, const std::array<int, 3>& global,
+                        const std::vector<Hyperslab>& parts, const std::vector<const std::vector<T>*>& locals,
+                        const std::string& units) {
+  for (std::size_t m = 0; m < parts.size(); ++m)
+    if (locals[m]->size() != parts[m].size() || parts[m].global != global) {
+      throw core::IoError(fmt::format("snapshot field {}/{}: {} values for a part of {} points (a bug)", where, name,
+                                      locals[m]->size(), parts[m].size()));
+    }
   const hid_t file_type = std::is_same_v<T, double> ? H5T_IEEE_F64LE : H5T_STD_I8LE;
   const hid_t mem_type = std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_SCHAR;
-  Selection s;
-  select(s, part);
   // Chunks of whole i-lines and j-planes, up to 128 Ki values (1 MiB of doubles): few partial chunks.
   constexpr hsize_t kTarget = 131072;
-  const hsize_t ci = std::min<hsize_t>(hsize_t(std::max(part.global[0], 1)), kTarget);
-  const hsize_t cj = std::min<hsize_t>(hsize_t(std::max(part.global[1], 1)), std::max<hsize_t>(1, kTarget / ci));
-  const hsize_t ck = std::min<hsize_t>(hsize_t(std::max(part.global[2], 1)), std::max<hsize_t>(1, kTarget / (ci * cj)));
+  const hsize_t ci = std::min<hsize_t>(hsize_t(std::max(global[0], 1)), kTarget);
+  const hsize_t cj = std::min<hsize_t>(hsize_t(std::max(global[1], 1)), std::max<hsize_t>(1, kTarget / ci));
+  const hsize_t ck = std::min<hsize_t>(hsize_t(std::max(global[2], 1)), std::max<hsize_t>(1, kTarget / (ci * cj)));
   const hsize_t chunk[3] = {ck, cj, ci};
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 3, chunk);
   H5Pset_fletcher32(dcpl);
-  const hid_t space = H5Screate_simple(3, std::array<hsize_t, 3>{hsize_t(part.global[2]), hsize_t(part.global[1]),
-                                                                 hsize_t(part.global[0])}.data(), nullptr);
+  const hid_t space = H5Screate_simple(
+      3, std::array<hsize_t, 3>{hsize_t(global[2]), hsize_t(global[1]), hsize_t(global[0])}.data(), nullptr);
   const hid_t set = H5Dcreate2(group, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   H5Sclose(space);
   H5Pclose(dcpl);
-  herr_t st = -1;
-  if (set >= 0) {
+  herr_t st = set >= 0 ? 0 : -1;
+  const int n = rounds(parts.size());  // collective writes: every rank takes part in every round
+  for (int m = 0; m < n && set >= 0; ++m) {
+    const auto um = static_cast<std::size_t>(m);
+    Selection s;
+    select(s, part_or_none(parts, um, global));
     const hid_t dxpl = collective();
-    st = H5Dwrite(set, mem_type, s.mem_space, s.file_space, dxpl, local.data());
+    static const std::vector<T> none(1);
+    if (H5Dwrite(set, mem_type, s.mem_space, s.file_space, dxpl, (um < parts.size() ? locals[um] : &none)->data()) < 0)
+      st = -1;
     H5Pclose(dxpl);
+  }
+  if (set >= 0) {
     put_string(set, "units", units);
     H5Dclose(set);
   }
   if (st < 0) throw core::IoError(fmt::format("HDF5: cannot write the dataset {}/{}", where, name));
+}
+
+template <class T>
+static void write_field(hid_t group, const std::string& where, const std::string& name, const Hyperslab& part,
+                        const std::vector<T>& local, const std::string& units) {
+  write_field<T>(group, where, name, part.global, {part}, {&local}, units);
+}
+
+void SnapshotWriter::fields(const std::string& group, const std::string& name, const std::array<int, 3>& global,
+                            const std::vector<Hyperslab>& parts, const std::vector<const std::vector<double>*>& locals,
+                            const std::string& units) {
+  write_field<double>(group_id(group), group, name, global, parts, locals, units);
+}
+
+void SnapshotWriter::fields(const std::string& group, const std::string& name, const std::array<int, 3>& global,
+                            const std::vector<Hyperslab>& parts,
+                            const std::vector<const std::vector<std::int8_t>*>& locals, const std::string& units) {
+  write_field<std::int8_t>(group_id(group), group, name, global, parts, locals, units);
 }
 
 void SnapshotWriter::field(const std::string& group, const std::string& name, const Hyperslab& part,
@@ -412,21 +453,45 @@ std::array<int, 3> SnapshotReader::dims(const std::string& group, const std::str
 }
 
 template <class T>
-static std::vector<T> read_field(hid_t file, const std::string& path, const std::string& where, const Hyperslab& part) {
-  std::vector<T> out(part.size());
-  Selection s;
-  select(s, part);
+static std::vector<std::vector<T>> read_fields(hid_t file, const std::string& path, const std::string& where,
+                                               const std::vector<Hyperslab>& parts) {
+  std::vector<std::vector<T>> out;
+  for (const auto& p : parts) out.emplace_back(p.size());
   const hid_t set = H5Dopen2(file, where.c_str(), H5P_DEFAULT);
-  herr_t st = -1;
+  herr_t st = set >= 0 ? 0 : -1;
+  std::array<int, 3> global{0, 0, 0};
   if (set >= 0) {
-    const hid_t dxpl = collective();
-    st = H5Dread(set, std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_SCHAR, s.mem_space, s.file_space,
-                 dxpl, out.data());
-    H5Pclose(dxpl);
-    H5Dclose(set);
+    const hid_t space = H5Dget_space(set);
+    hsize_t dims[3] = {0, 0, 0};
+    if (H5Sget_simple_extent_ndims(space) == 3) H5Sget_simple_extent_dims(space, dims, nullptr);
+    H5Sclose(space);
+    global = {int(dims[2]), int(dims[1]), int(dims[0])};
   }
+  const int n = rounds(parts.size());
+  for (int m = 0; m < n && set >= 0; ++m) {
+    const auto um = static_cast<std::size_t>(m);
+    Selection s;
+    select(s, part_or_none(parts, um, um < parts.size() ? parts[um].global : global));
+    const hid_t dxpl = collective();
+    static std::vector<T> none(1);
+    if (H5Dread(set, std::is_same_v<T, double> ? H5T_NATIVE_DOUBLE : H5T_NATIVE_SCHAR, s.mem_space, s.file_space, dxpl,
+                um < parts.size() ? out[um].data() : none.data()) < 0)
+      st = -1;
+    H5Pclose(dxpl);
+  }
+  if (set >= 0) H5Dclose(set);
   if (!all_ok(st >= 0)) throw core::IoError(fmt::format("--restart {}: cannot read {}", path, where));
   return out;
+}
+
+template <class T>
+static std::vector<T> read_field(hid_t file, const std::string& path, const std::string& where, const Hyperslab& part) {
+  return std::move(read_fields<T>(file, path, where, {part})[0]);
+}
+
+std::vector<std::vector<double>> SnapshotReader::fields(const std::string& group, const std::string& name,
+                                                        const std::vector<Hyperslab>& parts) const {
+  return read_fields<double>(m_file, m_path, group + "/" + name, parts);
 }
 
 std::vector<double> SnapshotReader::field(const std::string& group, const std::string& name, const Hyperslab& part) const {

@@ -36,8 +36,9 @@ void place_flier_blocks(FlowSystem& f, const kinematics::FlierPose& pose, const 
                         const std::vector<config::Attachment>& attached, double t,
                         const kinematics::FrameMotion& cm_now, const FlierUnits& u);
 
-/// The fluid's force and torque on all solid walls as the rigid body's wrench: SI, the force in global
-/// axes, the torque about the CM (state.x_G) in body axes.
-dynamics::Wrench flier_wrench(const FlowSystem& f, const dynamics::RigidState& state, const FlierUnits& u);
+/// The fluid's force and torque on all solid walls (FlowSystem::wall_forces about the CM, state.x_G;
+/// non-dimensional) as the rigid body's wrench: SI, the force in global axes, the torque in body axes.
+dynamics::Wrench flier_wrench(const std::vector<forces::Wrench>& walls, const dynamics::RigidState& state,
+                              const FlierUnits& u);
 
 }  // namespace freeflight::app

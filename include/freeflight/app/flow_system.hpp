@@ -1,7 +1,8 @@
 // The flow side of a run (app-internal): the run's blocks (its geometry, owned here and moved by the
-// run kind), one solver per block, and what couples them: the decomposition of a single block over
-// the ranks, or the overset connectivity of several blocks on one rank. Flow cases and fliers in the
-// fluid share it.
+// run kind), the solvers of this rank's tiles, and what couples them: the decomposition of a single
+// block over the ranks, or, for overset blocks, tiles placed on the ranks (parallel/tiles.hpp) with
+// their ghost layers and fringe receivers exchanged once per sub-iteration. Flow cases and fliers in
+// the fluid share it.
 #pragma once
 
 #include <array>
@@ -19,6 +20,7 @@
 #include "freeflight/io/snapshot.hpp"
 #include "freeflight/overset/connectivity.hpp"
 #include "freeflight/parallel/decomposition.hpp"
+#include "freeflight/parallel/tiles.hpp"
 
 namespace freeflight::app {
 
@@ -29,7 +31,18 @@ flow::FaceBc face_bc(const config::BoundaryConfig& b, const std::string& where);
 /// The solver's parameters from the case (nu = 1 / Re).
 flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds);
 
-/// Where a sample point takes its value: a cell of one block (this rank's part of it) and weights.
+/// A box of points this rank solves: a whole block, a tile of an overset block, or this rank's part of a
+/// single decomposed block; its grid (the block itself when whole) and solver.
+struct LocalTile {
+  std::size_t block = 0;
+  int index = 0;                      ///< among all tiles of the run (overset), or 0
+  std::array<int, 3> begin{0, 0, 0};  ///< its first point in the block
+  std::shared_ptr<grid::Block> grid;
+  std::unique_ptr<flow::BlockSolver> solver;
+  io::Hyperslab part;                 ///< its points in the snapshot's datasets
+};
+
+/// Where a sample point takes its value: a cell of one of this rank's tiles (its index) and weights.
 using Locator = std::function<std::optional<std::pair<int, overset::Donor>>(const flow::Vec3&)>;
 
 /// The steps that ended at the sub-iteration cap without reaching the tolerances: a warning at the
@@ -56,22 +69,36 @@ flow::IterationStats system_stats(const std::vector<flow::IterationStats>& each,
 
 class FlowSystem {
  public:
-  /// The case's blocks as solvers: one block decomposed over the ranks, or several overset blocks on
-  /// one rank (more ranks: exit 2, not built yet). Throws core::InputError for faces the solver
-  /// cannot treat. Not copyable: the solvers' fringe hooks point here.
+  /// The case's blocks as solvers: one block decomposed over the ranks, or several overset blocks cut
+  /// into tiles placed on the ranks. Throws core::InputError for faces the solver cannot treat. Not
+  /// copyable: the solvers' hooks point here.
   FlowSystem(const config::CaseConfig& c, const std::vector<grid::Block>& blocks, const flow::FlowParams& p);
   FlowSystem(const FlowSystem&) = delete;
   FlowSystem& operator=(const FlowSystem&) = delete;
 
-  std::size_t size() const { return m_solvers.size(); }
+  std::size_t size() const { return m_blocks.size(); }
   bool overset() const { return m_overset; }
-  /// Block b as this rank holds it (a decomposed block: this rank's part) and its solver.
+  /// Block b: overset, the whole block (every rank holds every block's geometry); a single decomposed
+  /// block, this rank's part.
   grid::Block& block(std::size_t b) { return *m_blocks[b]; }
   const grid::Block& block(std::size_t b) const { return *m_blocks[b]; }
-  flow::BlockSolver& solver(std::size_t b) { return *m_solvers[b]; }
-  const flow::BlockSolver& solver(std::size_t b) const { return *m_solvers[b]; }
-  /// This rank's hyperslab of block b in the snapshot's datasets.
-  const io::Hyperslab& part(std::size_t b) const { return m_parts[b]; }
+  /// Block b's points in the snapshot's datasets.
+  std::array<int, 3> global_dims(std::size_t b) const { return m_global_dims[b]; }
+  /// The tiles this rank solves (none is possible: more ranks than tiles).
+  std::size_t tiles() const { return m_local.size(); }
+  const LocalTile& tile(std::size_t t) const { return m_local[t]; }
+  flow::BlockSolver& tile_solver(std::size_t t) { return *m_local[t].solver; }
+  const flow::BlockSolver& tile_solver(std::size_t t) const { return *m_local[t].solver; }
+  /// The solver of block b when this rank solves it whole (one tile); throws core::Error otherwise.
+  flow::BlockSolver& block_solver(std::size_t b);
+  const flow::BlockSolver& block_solver(std::size_t b) const;
+  /// Every tile of the run and its rank (overset; empty for one block).
+  const std::vector<parallel::Tile>& all_tiles() const { return m_tiles; }
+  /// Previous time levels the solvers hold (collective).
+  int time_levels() const;
+  /// After every tile read its state from a snapshot: halos and boundary conditions (the receivers
+  /// keep their stored values, so that a restart continues bitwise).
+  void restored();
   /// "NAME ni nj nk; ..." of the whole grid: what a restart must find unchanged.
   const std::string& block_list() const { return m_block_list; }
   const flow::FlowParams& params() const { return m_p; }
@@ -104,19 +131,40 @@ class FlowSystem {
   double kinetic_energy() const;
   /// The blocks that enclose a solid (an O-grid's wall face): the walls whose forces are integrated.
   const std::vector<std::size_t>& solids() const { return m_solids; }
-  /// The fluid's force on solid block b's wall with its torque about `about` (non-dimensional).
-  forces::Wrench wall_forces(std::size_t b, const flow::Vec3& about) const;
+  /// The fluid's force on each solid's wall (in the order of solids()) with its torque about `about`
+  /// (non-dimensional): integrated by the rank that solves the solid, then on every rank (collective).
+  std::vector<forces::Wrench> wall_forces(const flow::Vec3& about) const;
   /// Where a sample point is read, and whether it must be located again at every sample (overset
   /// blocks move under fixed probes; a single block's probes follow it).
   Locator locator() const;
   bool relocate_samples() const { return m_overset; }
+  /// Overset on several ranks: one line per rank with its tiles, points, fringe receivers and what it
+  /// receives from other ranks per sub-iteration (collective; empty otherwise).
+  std::vector<std::string> load_report() const;
   /// The overset connectivity as last rebuilt (empty for one block).
   const overset::Connectivity& connectivity() const { return m_conn; }
 
  private:
   void decompose(const grid::Block& global, std::array<flow::FaceBc, 6> faces);
   void rebuild_connectivity(const std::string& when);
-  void fill_fringe(std::size_t b, flow::BlockSolver& self) const;
+  void make_tiles(const config::CaseConfig& c, const std::vector<grid::Block>& blocks,
+                  const std::vector<std::array<flow::FaceBc, 6>>& fbc);
+  /// Where each receiver of `list` is set (its tile) and read (its donor's tile, tile-local nodes).
+  struct Route {
+    int to = -1, from = -1;  ///< tiles (indices into all_tiles())
+    std::array<int, 3> point{0, 0, 0};
+    overset::Donor donor;
+  };
+  std::vector<Route> routes(const std::vector<overset::Receiver>& list) const;
+  /// The donors' values of the routes that end on this rank (others zero), in route order (collective).
+  std::vector<flow::State> donor_values(const std::vector<Route>& routes) const;
+  /// Receivers from their donors, then the tiles' halos, then every tile's boundary conditions.
+  void refresh_all();
+  void exchange_halos();
+  /// Every rank throws `what`'s error when any rank has one (collective).
+  void agree(const std::string& what) const;
+  flow::IterationStats gather_stats(const std::vector<flow::IterationStats>& local, int it, double& peak,
+                                    std::vector<flow::IterationStats>* each) const;
   flow::IterationStats iterate_blocks(int it, std::vector<flow::ResidualScale>& scale, double& peak,
                                       std::vector<flow::IterationStats>* each = nullptr);
   /// step() by Newton-Krylov sub-iterations (flow.subiterations: newton_krylov; flow_newton.cpp).
@@ -125,8 +173,14 @@ class FlowSystem {
   flow::FlowParams m_p;
   bool m_overset = false;
   std::vector<std::shared_ptr<grid::Block>> m_blocks;
-  std::vector<std::unique_ptr<flow::BlockSolver>> m_solvers;
-  std::vector<io::Hyperslab> m_parts;
+  std::vector<std::array<int, 3>> m_global_dims;
+  std::vector<LocalTile> m_local;
+  std::vector<parallel::Tile> m_tiles;
+  std::vector<std::vector<int>> m_tiles_of_block;  ///< per block: its tiles (indices into m_tiles)
+  std::vector<int> m_local_of_tile;                ///< per tile: its index in m_local, or -1
+  std::vector<int> m_whole;                        ///< per block: its local tile when whole and here, or -1
+  std::unique_ptr<parallel::TileHalo> m_halo;
+  std::vector<Route> m_routes;                     ///< of m_conn.receivers
   std::string m_block_list;
   std::vector<std::size_t> m_solids;
   std::vector<int> m_wall_face;                 ///< per block: the face of its solid's wall (-1: none)
@@ -143,7 +197,9 @@ class FlowSystem {
   std::vector<double> m_mass_area, m_mass_delta;
   void setup_mass_correction();
   void update_mass_correction();
-  void apply_mass_correction(std::size_t b, flow::BlockSolver& self) const;
+  void apply_mass_correction(std::size_t b, flow::BlockSolver& self);
+  double receiver_flux_delta(std::size_t b, const flow::BlockSolver& self) const;
+  std::vector<flow::BlockSolver*> local_solvers() const;
   std::vector<flow::ResidualScale> m_steady_scale;
   double m_steady_peak = 0.0;
 };

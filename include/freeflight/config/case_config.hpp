@@ -89,8 +89,10 @@ struct FlowConfig {
   std::string limiter = "none";
   std::string wall_pressure = "extrapolate";
   bool mass_correction = true;
+  std::string mass_correction_rule = "residual";
   double lusgs_relaxation = 1.0;
   std::int64_t wall_block_subiterations = 1;
+  std::int64_t tile_points = 100000;
   std::string subiterations = "lusgs";
   std::int64_t krylov_vectors = 20;
   double krylov_tolerance = 0.05;
@@ -124,6 +126,13 @@ struct FlowConfig {
       "the interpolated receivers bring by a uniform normal velocity taken off the receivers of their overset "
       "faces, so that their continuity residuals can sum to zero: without it their sub-iterations stall and "
       "the converged forces depend on beta. docs/method.md, \"The fly's step\".");
+    v("mass_correction_rule", mass_correction_rule, "", Rule::one_of({"residual", "receiver_flux"}),
+      "How the mass correction's uniform normal velocity is found: `residual` = accumulated from the block's net "
+      "continuity residual every sub-iteration (fastest convergence; the converged state depends on the path by "
+      "~0.2% of |F| on the fly, a few % of a small force component from rest); `receiver_flux` = at every "
+      "exchange, the value that makes the interpolated receivers' volume flux through the inner receiver plane "
+      "zero (one converged state, symmetric for a symmetric flier; converges about 3x slower at 40 "
+      "sub-iterations). docs/method.md, \"The fly's step\".");
     v("lusgs_relaxation", lusgs_relaxation, "", Rule::range(0.5, 2.0),
       "The factor omega on the spectral radii of the LU-SGS sweeps (A+- = (A +- omega rho I)/2 and the diagonal): "
       "1 is the classical, diagonally dominant scheme; below 1 the sweeps converge faster but may lose stability "
@@ -135,6 +144,11 @@ struct FlowConfig {
       "slowest, and it holds few points: the fly's 3 cost 30% more per sub-iteration and halve the force error at "
       "30 (docs/method.md, \"The fly's step\"). Converged results move by about 0.2% of |F| with it (the mass "
       "correction's uniform velocity is set by the iteration's path).");
+    v("tile_points", tile_points, "points", Rule::range(1000, 1000000000),
+      "Overset grids: a fixed block without an axis face is solved in tiles of at most this many points (cut along "
+      "its non-periodic directions; neighbouring tiles exchange their ghost layers once per sub-iteration). The "
+      "tiles, not the ranks, are the units of the solve: the same case gives the same answer on any number of "
+      "ranks, and more tiles let more ranks share a large background (docs/parallel.md).");
     v("subiterations", subiterations, "", Rule::one_of({"lusgs", "newton_krylov"}),
       "How an unsteady step's sub-iterations solve its equations: `lusgs` = one LU-SGS sweep pair in local "
       "pseudo-time per sub-iteration; `newton_krylov` = Newton steps whose linear systems GMRES solves "

@@ -67,6 +67,7 @@ struct FlowParams {
   /// Overset blocks enclosed by Dirichlet velocities shed their mass excess through their receivers
   /// (app::FlowSystem).
   bool mass_correction = true;
+  bool mass_from_receiver_flux = false;  ///< the overset mass correction's rule (app::FlowSystem)
   int krylov_vectors = 20;
   double krylov_tolerance = 0.05;
 };
@@ -200,6 +201,8 @@ class BlockSolver {
   /// Sets the state at a point at every time level: a hole point the moving grids have uncovered.
   void set_point_all_levels(int i, int j, int k, const State& q);
   const grid::Block& block() const { return m_block; }
+  /// The current level's arrays (p, u, v, w, ghosts included): what a halo exchange between tiles fills.
+  std::vector<std::vector<double>*> state_arrays() { return {&m_q[0], &m_q[1], &m_q[2], &m_q[3]}; }
   /// The metric vector S_dir at a point where the block is now (it turns with a moving block; the
   /// block's own metrics stay those of its first position).
   Vec3 area_vector(int dir, int i, int j, int k) const {

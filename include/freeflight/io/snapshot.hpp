@@ -58,6 +58,13 @@ class SnapshotWriter {
   /// The same for 8-bit integers (iblank).
   void field(const std::string& group, const std::string& name, const Hyperslab& part,
              const std::vector<std::int8_t>& local, const std::string& units);
+  /// The same with any number of parts per rank (tiles; none included) of a dataset of `global` points.
+  void fields(const std::string& group, const std::string& name, const std::array<int, 3>& global,
+              const std::vector<Hyperslab>& parts, const std::vector<const std::vector<double>*>& locals,
+              const std::string& units);
+  void fields(const std::string& group, const std::string& name, const std::array<int, 3>& global,
+              const std::vector<Hyperslab>& parts, const std::vector<const std::vector<std::int8_t>*>& locals,
+              const std::string& units);
   /// A small 1-D dataset with the same values on every rank (rank 0 writes it).
   void vector(const std::string& group, const std::string& name, const std::vector<double>& values,
               const std::string& units);
@@ -91,6 +98,9 @@ class SnapshotReader {
   std::array<int, 3> dims(const std::string& group, const std::string& name) const;
   /// This rank's part of a block-shaped dataset (collective).
   std::vector<double> field(const std::string& group, const std::string& name, const Hyperslab& part) const;
+  /// Several parts of a dataset (tiles; none included), each in the order of field().
+  std::vector<std::vector<double>> fields(const std::string& group, const std::string& name,
+                                          const std::vector<Hyperslab>& parts) const;
   std::vector<std::int8_t> field_int8(const std::string& group, const std::string& name, const Hyperslab& part) const;
   /// A small 1-D dataset (every rank reads all of it).
   std::vector<double> vector(const std::string& group, const std::string& name) const;

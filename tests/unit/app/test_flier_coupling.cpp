@@ -57,7 +57,7 @@ struct SphereFlow {
   }
   /// Every point (wall nodes included, which keep the value: no boundary condition after it) set to q(x).
   void set(const std::function<flow::State(const Vec3&)>& q) {
-    flow::BlockSolver& s = f->solver(0);
+    flow::BlockSolver& s = f->block_solver(0);
     const grid::Block& b = f->block(0);
     s.set_state(q, 0.0);
     for (int k = 0; k < 1; ++k)
@@ -87,7 +87,7 @@ TEST(FlierCoupling, HydrostaticPressureGivesBuoyancyAndItsTorqueAboutTheCm) {
   const app::FlierUnits u{0.8e-3, 1.2e-3, 0.8e-3 / 1.2e-3, 1.225 * 0.444 * 0.64e-6};
   const Vec3 c_nd(0.3, 0.1, -0.2);
   const dynamics::RigidState s = pitched_and_yawed(c_nd * u.length);
-  const dynamics::Wrench w = app::flier_wrench(*sf.f, s, u);
+  const dynamics::Wrench w = app::flier_wrench(sf.f->wall_forces(s.x_G / u.length), s, u);
   const double V = 4.0 / 3.0 * kPi * R * R * R;
   const Vec3 F = -V * g * u.force;
   const Vec3 N_B = core::rotation_matrix(s.e).transpose() * (V * c_nd.cross(g) * u.torque());
@@ -114,7 +114,7 @@ TEST(FlierCoupling, ATurningSphereFeelsTheStokesTorque) {
   });
   const app::FlierUnits u{1.0, 1.0, 1.0, 1.0};
   dynamics::RigidState s;  // at the origin, identity attitude: N_B is the torque about the centre
-  const dynamics::Wrench w = app::flier_wrench(*sf.f, s, u);
+  const dynamics::Wrench w = app::flier_wrench(sf.f->wall_forces(s.x_G / u.length), s, u);
   const Vec3 N = -8.0 * kPi / Re * R * R * R * Omega;
   // Measured: 1.26e-2 relative (one-sided wall-normal gradients on 0.01 R spacing); the limit is twice that.
   EXPECT_LT((w.N_B - N).norm(), 2.5e-2 * N.norm()) << w.N_B.transpose() << " vs " << N.transpose();
@@ -182,7 +182,7 @@ TEST(FlierCoupling, WallMotionOnTheBodyAndWingGridsIsTheKinematicsPointMotion) {
       for (std::size_t b = 0; b < fly.made.size(); ++b) {
         if (fly.attached[b] == config::Attachment::kNone) continue;
         const grid::Block& moved = fly.f->block(b);
-        flow::BlockSolver& solver = fly.f->solver(b);
+        flow::BlockSolver& solver = fly.f->block_solver(b);
         solver.begin_step(fly.d.dt_flow, t / u.time);  // the wall condition at the new level
         const kinematics::FrameMotion &f0 = part(start, fly.attached[b]), &f1 = part(now, fly.attached[b]);
         std::size_t sample = 0;

@@ -70,12 +70,12 @@ Outcome run(bool correction) {
   f.initialize([](flow::BlockSolver& s) { s.initialize(flow::State(0.0, 1.0, 0.0, 0.0), 0.0); });
   Outcome o;
   for (int n = 1; n <= 3; ++n) o.relative_residual = f.step(0.1, 0.1 * n).relative_residual;
-  const flow::BlockSolver& s = f.solver(1);
+  const flow::BlockSolver& s = f.block_solver(1);
   double net = 0.0, gross = 0.0;
   for (std::size_t p = 0; p < f.block(1).size(); ++p)
     if (s.solved(p)) net += s.residual()[0][p], gross += std::abs(s.residual()[0][p]);
   o.imbalance = std::abs(net) / gross;
-  o.drag = f.wall_forces(1, flow::Vec3::Zero()).force().x();
+  o.drag = f.wall_forces(flow::Vec3::Zero())[0].force().x();
   std::printf("mass correction %s: relative residual %.3e, sphere block |sum R_p| / sum |R_p| = %.3f, F_x = %.5f\n",
               correction ? "on" : "off", o.relative_residual, o.imbalance, o.drag);
   return o;
