@@ -10,6 +10,7 @@
 
 #include "freeflight/core/error.hpp"
 #include "freeflight/core/logger.hpp"
+#include "freeflight/core/progress.hpp"
 #include "freeflight/grid/locate.hpp"
 #include "freeflight/parallel/environment.hpp"
 
@@ -443,12 +444,14 @@ void FlowSystem::restored() {
 
 std::vector<std::string> FlowSystem::load_report() const {
   const auto ranks = static_cast<std::size_t>(parallel::world_size());
-  if (!m_overset || ranks == 1) return {};
-  constexpr int kSlot = 5;  // points, receivers set here, receiver values from other ranks, halo values in, tiles
+  if (!m_overset) return {};
+  constexpr int kSlot = 7;  // points, receivers set here, receiver values from other ranks, halo values in, tiles, seconds
   std::vector<double> slots(kSlot * ranks, 0.0);
   const int me = parallel::world_rank();
   double* s = slots.data() + kSlot * static_cast<std::size_t>(me);
   for (const auto& lt : m_local) s[0] += double(lt.part.size()), s[4] += 1.0;
+  s[5] = m_seconds[0];
+  s[6] = m_seconds[1];
   for (const auto& r : m_routes) {
     if (m_tiles[static_cast<std::size_t>(r.to)].rank != me) continue;
     s[1] += 1.0;
@@ -469,8 +472,9 @@ std::vector<std::string> FlowSystem::load_report() const {
   for (std::size_t r = 0; r < ranks; ++r) {
     const double* v = slots.data() + kSlot * r;
     out.push_back(fmt::format("load: rank {}: {:.0f} tiles, {:.0f} points, {:.0f} fringe receivers; per sub-iteration "
-                              "{:.0f} receiver values and {:.0f} halo values from other ranks",
-                              r, v[4], v[0], v[1], v[2], v[3]));
+                              "{:.0f} receiver values and {:.0f} halo values from other ranks; {:.2f} s in its tiles' "
+                              "sweeps, {:.2f} s in the exchanges and reductions (waiting for the other ranks included)",
+                              r, v[4], v[0], v[1], v[2], v[3], v[5], v[6]));
   }
   return out;
 }
@@ -609,6 +613,7 @@ flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::Residu
                                                 std::vector<flow::IterationStats>* each) {
   std::vector<flow::IterationStats> local;
   std::string failure;
+  const double start = core::wall_seconds();
   for (std::size_t t = 0; t < m_local.size() && failure.empty(); ++t) {
     try {
       flow::BlockSolver& s = *m_local[t].solver;
@@ -629,9 +634,13 @@ flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::Residu
     if (each) *each = local;
     return system_stats(local, it, m_p.beta, peak);
   }
+  const double swept = core::wall_seconds();
+  m_seconds[0] += swept - start;
   agree(failure);
   refresh_all();
-  return gather_stats(local, it, peak, each);
+  flow::IterationStats all = gather_stats(local, it, peak, each);
+  m_seconds[1] += core::wall_seconds() - swept;
+  return all;
 }
 
 /// The blocks' stats from their tiles' (on every rank, the same numbers at any rank count), and the

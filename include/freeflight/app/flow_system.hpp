@@ -181,6 +181,7 @@ class FlowSystem {
   std::vector<int> m_whole;                        ///< per block: its local tile when whole and here, or -1
   std::unique_ptr<parallel::TileHalo> m_halo;
   std::vector<Route> m_routes;                     ///< of m_conn.receivers
+  std::array<double, 2> m_seconds{0.0, 0.0};       ///< wall time in this rank's sweeps, in the exchanges
   std::string m_block_list;
   std::vector<std::size_t> m_solids;
   std::vector<int> m_wall_face;                 ///< per block: the face of its solid's wall (-1: none)
