@@ -53,6 +53,7 @@ void SnapshotSeries::add(std::int64_t step, double time, const std::vector<io::X
   const std::string h5 = fmt::format("snapshot_{:08}.h5", step);
   core::write_file_atomically((fs::path(m_dir) / fmt::format("snapshot_{:08}.xmf", step)).string(),
                               io::xdmf_snapshot(h5, time, blocks));
+  core::crash_point("snapshot_xmf", step);
   // The index: step, time and file of every snapshot of this folder, in step order. Entries after this
   // step are from a run this one restarted before; they are dropped (their files are overwritten or
   // outdated).
@@ -74,6 +75,7 @@ void SnapshotSeries::add(std::int64_t step, double time, const std::vector<io::X
       }
     }
   }
+  adopt_orphans(entries, step, blocks);
   entries.emplace_back(step, time);
   std::vector<std::pair<std::int64_t, double>> kept;
   for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -87,6 +89,7 @@ void SnapshotSeries::add(std::int64_t step, double time, const std::vector<io::X
     }
     if (fs::exists(file)) kept.emplace_back(n, t);
   }
+  core::crash_point("snapshot_pruned", step);
   std::string text = "# freeflight snapshots of this folder: step, time (case units), file\nstep,time,file\n";
   std::vector<std::pair<std::string, double>> series;
   for (const auto& [n, t] : kept) {
@@ -94,7 +97,34 @@ void SnapshotSeries::add(std::int64_t step, double time, const std::vector<io::X
     series.emplace_back(fmt::format("snapshots/snapshot_{:08}.h5", n), t);
   }
   core::write_file_atomically(index, text);
+  core::crash_point("snapshot_indexed", step);
   core::write_file_atomically((fs::path(m_out) / "snapshots.xmf").string(), io::xdmf_series(series, blocks));
+}
+
+/// Snapshots of this folder before `step` that the index does not list (a run killed between a
+/// snapshot's rename and its index entry): a complete one is listed again (its XDMF written if missing;
+/// the same grid as `blocks`) and pruned like the others, a damaged one removed.
+void SnapshotSeries::adopt_orphans(std::vector<std::pair<std::int64_t, double>>& entries, std::int64_t step,
+                                   const std::vector<io::XdmfBlock>& blocks) const {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(m_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() != 20 || name.rfind("snapshot_", 0) != 0 || name.substr(17) != ".h5") continue;
+    if (name.substr(9, 8).find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::int64_t n = std::stoll(name.substr(9, 8));
+    if (n >= step || std::any_of(entries.begin(), entries.end(), [&](const auto& x) { return x.first == n; })) continue;
+    if (const auto t = io::snapshot_time(e.path().string())) {
+      entries.emplace_back(n, *t);
+      const fs::path xmf = fs::path(e.path()).replace_extension(".xmf");
+      if (!fs::exists(xmf)) core::write_file_atomically(xmf.string(), io::xdmf_snapshot(name, *t, blocks));
+      core::logger().info("snapshot {} was not in the index (an interrupted run): listed again", e.path().string());
+    } else {
+      fs::remove(e.path(), ec);
+      fs::remove(fs::path(e.path()).replace_extension(".xmf"), ec);
+      core::logger().warn("removed {}: a damaged snapshot the index did not list", e.path().string());
+    }
+  }
+  std::sort(entries.begin(), entries.end());
 }
 
 std::string block_list(const std::vector<grid::Block>& blocks) {

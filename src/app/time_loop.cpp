@@ -8,6 +8,7 @@
 #include "freeflight/app/run_state.hpp"
 #include "freeflight/app/snapshots.hpp"
 #include "freeflight/core/error.hpp"
+#include "freeflight/core/files.hpp"
 #include "freeflight/core/logger.hpp"
 #include "freeflight/core/signals.hpp"
 #include "freeflight/parallel/decomposition.hpp"
@@ -110,8 +111,10 @@ void Loop::snapshot(std::int64_t n, double t) {
     w.info(snapshot_info(m_c, n, t, m_clock.dt, l.cycle, l.phase, l.time_levels));
     w.attribute("/", "blocks", m_blocks);
     xdmf = m_kind.write_state(w);
+    core::crash_point("snapshot_written", n);  // the temporary file complete, not renamed
     w.commit();
   }
+  core::crash_point("snapshot_renamed", n);  // in place, not in the index
   m_series.add(n, t, xdmf);
   m_last_snapshot = path;
   core::logger().info("snapshot written: {} (step {}, {}{})", path, n, when(m_clock, t),

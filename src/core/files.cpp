@@ -1,5 +1,9 @@
 #include "freeflight/core/files.hpp"
 
+#include <string>
+
+#include <cstdlib>
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -38,6 +42,12 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     std::remove(tmp.c_str());
     throw IoError(fmt::format("cannot move '{}' to '{}': {}", tmp, path, why));
   }
+}
+
+void crash_point(const char* stage, long long step) {
+  static const char* wanted = std::getenv("FREEFLIGHT_TEST_CRASH");
+  if (!wanted) return;
+  if (std::string(wanted) == std::string(stage) + ":" + std::to_string(step)) std::_Exit(137);
 }
 
 }  // namespace freeflight::core

@@ -334,6 +334,17 @@ void SnapshotWriter::commit() {
 
 // --- reader -------------------------------------------------------------------------------------
 
+std::optional<double> snapshot_time(const std::string& path) {
+  if (!verify_snapshot(path).empty()) return std::nullopt;
+  const hid_t fapl = access_list(false);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
+  H5Pclose(fapl);
+  if (file < 0) return std::nullopt;
+  const auto t = get_number(file, "time");
+  H5Fclose(file);
+  return t;
+}
+
 std::string verify_snapshot(const std::string& path) {
   namespace fs = std::filesystem;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);

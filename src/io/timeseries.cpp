@@ -1,6 +1,7 @@
 #include "freeflight/io/timeseries.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -93,7 +94,9 @@ void CsvWriter::row(const std::vector<double>& values) {
 }
 
 void CsvWriter::flush() {
-  if (std::fflush(m_file) != 0) throw core::IoError(fmt::format("cannot write '{}': {}", m_path, std::strerror(errno)));
+  // On the disk, not only in the page cache: a snapshot renamed into place after this finds its rows there.
+  if (std::fflush(m_file) != 0 || ::fsync(::fileno(m_file)) != 0)
+    throw core::IoError(fmt::format("cannot write '{}': {}", m_path, std::strerror(errno)));
 }
 
 }  // namespace freeflight::io

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -438,4 +440,65 @@ TEST(Snapshots, HalfWrittenFilesOfAKilledRunAreRemovedAtTheNextStart) {
   EXPECT_FALSE(fs::exists(out / "snapshots.xmf.tmp.4242"));
   EXPECT_TRUE(fs::exists(out / "notes.tmp.txt"));
   EXPECT_NE(log.find("snapshot_00000040.h5.tmp, left half-written by an interrupted run"), std::string::npos) << log;
+}
+
+// Crash consistency (issue 15): a run killed at 20 moments -- at each stage of a snapshot's commit
+// (FREEFLIGHT_TEST_CRASH ends the process there as SIGKILL would: the temporary file written, renamed,
+// its XDMF, the pruning, the index) at three snapshots, and by a real kill -9 at five moments of the
+// run -- then restarted from the newest snapshot file it left (or from scratch when it left none),
+// ends with the same outputs as one uninterrupted run: every CSV byte for byte, the same snapshot files
+// and index, and the last snapshot's flow under h5diff.
+TEST(Snapshots, KilledAtAnyMomentTheRunRestartsToTheSameOutputs) {
+  const std::string c = bin() + " " + case_file("validation/taylor_green.yaml") +
+                        " -q --set 'grid.blocks[0].dims=[24,24,3]' --set time.steps=40 --set output.snapshots.every_steps=5"
+                        " --set output.snapshots.keep=3";
+  const fs::path whole = tmp("kill_whole");
+  std::string log;
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run(c + " --output " + whole.string(), log), 0) << log;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  auto listing = [](const fs::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir / "snapshots")) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  auto newest = [](const fs::path& dir) {
+    std::string best;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir / "snapshots", ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.size() == 20 && n.rfind("snapshot_", 0) == 0 && n.substr(17) == ".h5" && n > best) best = n;
+    }
+    return best.empty() ? std::string() : (dir / "snapshots" / best).string();
+  };
+  std::vector<std::pair<std::string, std::string>> kills;  // (label, command prefix)
+  for (const char* stage : {"snapshot_written", "snapshot_renamed", "snapshot_xmf", "snapshot_pruned", "snapshot_indexed"})
+    for (int step : {10, 20, 35})
+      kills.emplace_back(std::string(stage) + ":" + std::to_string(step),
+                         "FREEFLIGHT_TEST_CRASH=" + std::string(stage) + ":" + std::to_string(step) + " ");
+  for (double f : {0.15, 0.3, 0.5, 0.7, 0.9})
+    kills.emplace_back("kill -9 at " + std::to_string(f), "timeout -s KILL " + std::to_string(f * seconds) + " ");
+  int restarted_from_snapshot = 0;
+  for (std::size_t m = 0; m < kills.size(); ++m) {
+    const auto& [label, prefix] = kills[m];
+    const fs::path out = tmp("kill_" + std::to_string(m));
+    const int code = run(prefix + c + " --output " + out.string(), log);
+    EXPECT_NE(code, 0) << label << ": the run was not interrupted\n" << log;
+    const std::string from = newest(out);
+    if (!from.empty()) ++restarted_from_snapshot;
+    ASSERT_EQ(run(c + " --output " + out.string() + (from.empty() ? "" : " --restart " + from), log), 0) << label << "\n" << log;
+    int csvs = 0;
+    for (const auto& e : fs::recursive_directory_iterator(whole)) {
+      if (e.path().extension() != ".csv" || e.path().parent_path().filename() == "snapshots") continue;
+      const fs::path twin = out / fs::relative(e.path(), whole);
+      EXPECT_EQ(slurp(e.path()), slurp(twin)) << label << ": " << fs::relative(e.path(), whole);
+      ++csvs;
+    }
+    EXPECT_GE(csvs, 2) << label;
+    EXPECT_EQ(slurp(whole / "snapshots" / "index.csv"), slurp(out / "snapshots" / "index.csv")) << label;
+    EXPECT_EQ(listing(whole), listing(out)) << label;
+    EXPECT_EQ(h5diff(snap(whole, 40), snap(out, 40), "/blocks"), 0) << label;
+  }
+  EXPECT_GE(restarted_from_snapshot, 16);
 }

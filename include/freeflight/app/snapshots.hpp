@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "freeflight/config/case_config.hpp"
@@ -21,7 +22,8 @@ class SnapshotSeries {
   /// Where the snapshot of `step` goes.
   std::string path(std::int64_t step) const;
   /// After a snapshot is committed (every rank calls, rank 0 writes): its XDMF, the index, the series,
-  /// and the removal of the oldest beyond `keep`.
+  /// and the removal of the oldest beyond `keep`. Complete snapshots the index lost (a run killed
+  /// after a rename) are listed again, damaged ones removed.
   void add(std::int64_t step, double time, const std::vector<io::XdmfBlock>& blocks);
   const std::string& out_dir() const { return m_out; }
   /// Removes what an interrupted run left half-written in the output folder and its snapshots/ (files
@@ -30,6 +32,8 @@ class SnapshotSeries {
   std::vector<std::string> remove_stale_temporaries() const;
 
  private:
+  void adopt_orphans(std::vector<std::pair<std::int64_t, double>>& entries, std::int64_t step,
+                     const std::vector<io::XdmfBlock>& blocks) const;
   std::string m_dir, m_out;
   std::int64_t m_keep;
 };

@@ -12,4 +12,10 @@ void ensure_directory(const std::string& path);
 /// or a full disk leaves either the old file or the new one, never a mix. Throws IoError.
 void write_file_atomically(const std::string& path, const std::string& text);
 
+/// Fault injection for the crash-consistency tests: when the environment variable
+/// FREEFLIGHT_TEST_CRASH is "STAGE:STEP" and matches, the process ends at once (std::_Exit(137), as if
+/// killed with SIGKILL: nothing flushed, nothing cleaned up). The stages of a snapshot's commit are
+/// named in docs/snapshots.md. Without the variable this does nothing.
+void crash_point(const char* stage, long long step);
+
 }  // namespace freeflight::core

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,8 @@ class SnapshotReader {
 /// Checks a snapshot on this process alone (serial driver): HDF5, the format attribute and version,
 /// every dataset read in full (so its checksum is verified). Returns "" or what is wrong.
 std::string verify_snapshot(const std::string& path);
+/// The time of a verified snapshot (this process alone, no MPI); nothing when verify_snapshot finds a problem.
+std::optional<double> snapshot_time(const std::string& path);
 
 /// XDMF text that shows a snapshot's blocks in ParaView: coordinates, and every block-shaped dataset
 /// of `fields` present for each block, as node attributes. `h5_name` is relative to the .xmf file.
