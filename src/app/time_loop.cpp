@@ -37,6 +37,10 @@ void TimeSeries::flush() {
   for (auto& f : m_files) f->flush();
 }
 
+void TimeSeries::sync() {
+  for (auto& f : m_files) f->sync();
+}
+
 bool snapshot_due(const config::SnapshotConfig& s, const Clock& clock, std::int64_t n) {
   const bool at_cycle = s.every_cycles > 0 && clock.per_cycle > 0 && n % (clock.per_cycle * s.every_cycles) == 0;
   const bool at_step = s.every_steps > 0 && n % s.every_steps == 0;
@@ -102,7 +106,7 @@ std::int64_t Loop::begin(const std::string& restart) {
 
 void Loop::snapshot(std::int64_t n, double t) {
   Timers::Scope scope(m_timers, "snapshots");
-  m_csv->flush();
+  m_csv->sync();
   const SnapshotLabel l = m_kind.label(n, t);
   const std::string path = m_series.path(n);
   std::vector<io::XdmfBlock> xdmf;

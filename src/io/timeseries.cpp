@@ -94,9 +94,12 @@ void CsvWriter::row(const std::vector<double>& values) {
 }
 
 void CsvWriter::flush() {
-  // On the disk, not only in the page cache: a snapshot renamed into place after this finds its rows there.
-  if (std::fflush(m_file) != 0 || ::fsync(::fileno(m_file)) != 0)
-    throw core::IoError(fmt::format("cannot write '{}': {}", m_path, std::strerror(errno)));
+  if (std::fflush(m_file) != 0) throw core::IoError(fmt::format("cannot write '{}': {}", m_path, std::strerror(errno)));
+}
+
+void CsvWriter::sync() {
+  flush();
+  if (::fsync(::fileno(m_file)) != 0) throw core::IoError(fmt::format("cannot write '{}': {}", m_path, std::strerror(errno)));
 }
 
 }  // namespace freeflight::io

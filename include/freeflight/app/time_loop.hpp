@@ -61,6 +61,8 @@ class TimeSeries {
   /// a snapshot, on a stop and at the end.
   io::CsvWriter* open(const std::string& name, const std::vector<std::string>& columns, const std::string& units);
   void flush();
+  /// flush() and fsync of every file (before a snapshot is committed).
+  void sync();
   const std::string& out_dir() const { return m_out; }
 
  private:

@@ -29,6 +29,8 @@ class CsvWriter {
   void row(const std::vector<double>& values);
   /// Pushes buffered rows to the file system.
   void flush();
+  /// flush() and fsync: on the disk, not only in the page cache (before a snapshot is renamed into place).
+  void sync();
   const std::string& path() const { return m_path; }
 
  private:
