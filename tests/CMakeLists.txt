@@ -108,6 +108,12 @@ if(CMAKE_BUILD_TYPE STREQUAL "asan")
                        PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
+# The README's "Running" commands as written, on small cases (label `cli`).
+add_test(NAME readme_commands
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_commands.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+          ${PROJECT_BINARY_DIR}/test-tmp/readme_commands ${MPIEXEC_EXECUTABLE})
+set_tests_properties(readme_commands PROPERTIES LABELS cli TIMEOUT 300)
+
 # The cluster scripts with sbatch replaced by a stub that runs each job here (label `cli`).
 add_test(NAME cluster_scripts_slurm_stub
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_stub.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:freeflight>
