@@ -1,6 +1,8 @@
 // freeflight: the executable. Every error ends here with a message and the exit code of design.md.
 #include <fmt/format.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <new>
 
@@ -8,6 +10,7 @@
 #include "freeflight/app/driver.hpp"
 #include "freeflight/core/error.hpp"
 #include "freeflight/core/logger.hpp"
+#include "freeflight/io/snapshot.hpp"
 #include "freeflight/parallel/environment.hpp"
 
 int main(int argc, char** argv) {
@@ -38,6 +41,12 @@ int main(int argc, char** argv) {
   } catch (...) {
     code = static_cast<int>(core::ExitCode::kInternal);
     fmt::print(stderr, "freeflight: internal error on rank {}: unknown exception\n", rank);
+  }
+  if (io::unclosed_files()) {
+    // HDF5 holds a file it cannot close (a full disk): MPI_Finalize would crash in HDF5's cleanup.
+    core::logger().flush();
+    std::fflush(nullptr);
+    std::_Exit(code);
   }
   return code;
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "freeflight/app/run_state.hpp"
 #include "freeflight/app/snapshots.hpp"
@@ -66,6 +67,7 @@ class Loop {
  private:
   std::int64_t begin(const std::string& restart);
   void snapshot(std::int64_t n, double t);
+  void check_space(const std::string& path, std::int64_t n) const;
   bool step(std::int64_t n);
   void line(std::int64_t n, double t, double wall0) const;
 
@@ -78,6 +80,7 @@ class Loop {
   std::unique_ptr<TimeSeries> m_csv;
   std::string m_last_snapshot;
   Timers m_timers;
+  double m_snapshot_bytes = 0.0;  ///< the largest snapshot written by this run (rank 0)
 };
 
 /// The state at the first step: restored from the snapshot (checked against the case) or fresh.
@@ -109,6 +112,7 @@ void Loop::snapshot(std::int64_t n, double t) {
   m_csv->sync();
   const SnapshotLabel l = m_kind.label(n, t);
   const std::string path = m_series.path(n);
+  check_space(path, n);
   std::vector<io::XdmfBlock> xdmf;
   {
     io::SnapshotWriter w(path);
@@ -121,8 +125,46 @@ void Loop::snapshot(std::int64_t n, double t) {
   core::crash_point("snapshot_renamed", n);  // in place, not in the index
   m_series.add(n, t, xdmf);
   m_last_snapshot = path;
+  if (parallel::world_rank() == 0) {
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    if (!ec) m_snapshot_bytes = std::max(m_snapshot_bytes, static_cast<double>(size));
+  }
   core::logger().info("snapshot written: {} (step {}, {}{})", path, n, when(m_clock, t),
                       l.phase.empty() ? "" : ", phase " + l.phase);
+}
+
+/// A snapshot that cannot fit is refused before HDF5 sees a full disk (which it does not survive in
+/// parallel: its collective calls part ways on the rank that fails): the size of the largest written so
+/// far, or for the first an estimate from the block list, against what the file system has free.
+void Loop::check_space(const std::string& path, std::int64_t n) const {
+  double need = m_snapshot_bytes;
+  if (need <= 0) {
+    double points = 0;
+    std::stringstream in(m_blocks);
+    for (std::string item; std::getline(in, item, ';');) {
+      std::stringstream f(item);
+      std::string name;
+      double ni = 0, nj = 0, nk = 0;
+      if (f >> name >> ni >> nj >> nk) points += ni * nj * nk;
+    }
+    need = points * (14 * 8 + 1) * 1.1 + (1 << 20);  // 14 double fields and iblank, chunk and header overhead
+  }
+  int short_of_space = 0;
+  double free = 0;
+  if (parallel::world_rank() == 0) {
+    std::error_code ec;
+    const auto info = fs::space(fs::path(path).parent_path(), ec);
+    free = ec ? -1.0 : static_cast<double>(info.available);
+    short_of_space = !ec && free < need ? 1 : 0;
+  }
+  if (parallel::max_over_ranks(short_of_space) == 0) return;
+  const double MiB = 1024.0 * 1024.0;
+  throw core::IoError(fmt::format(
+      "no space for snapshot {} ({}): its file system has {:.1f} MiB free and a snapshot takes about {:.1f} MiB; the "
+      "run stops here{}; free some space (or lower output.snapshots.keep) and continue with --restart",
+      n, path, free / MiB, need / MiB,
+      m_last_snapshot.empty() ? "" : fmt::format(" with its last snapshot {} intact", m_last_snapshot)));
 }
 
 /// Step n: advance, rows, the line. Returns false when the run is complete early.

@@ -153,10 +153,18 @@ SnapshotWriter::SnapshotWriter(const std::string& path) : m_path(path), m_tmp(pa
   }
 }
 
+namespace {
+bool g_unclosed = false;
+}  // namespace
+
+bool unclosed_files() { return g_unclosed; }
+
 void SnapshotWriter::close_all() {
   for (auto& [name, id] : m_groups) H5Gclose(id);
   m_groups.clear();
-  if (m_file >= 0) H5Fclose(m_file);
+  // A file whose last blocks cannot reach the disk does not close; HDF5 would try again at
+  // MPI_Finalize and crash there (H5F__close_cb): main ends such a process without it.
+  if (m_file >= 0 && H5Fclose(m_file) < 0) g_unclosed = true;
   m_file = -1;
 }
 
@@ -236,9 +244,15 @@ static void write_field(hid_t group, const std::string& where, const std::string
   const hid_t set = H5Dcreate2(group, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   H5Sclose(space);
   H5Pclose(dcpl);
-  herr_t st = set >= 0 ? 0 : -1;
+  // Every verdict is agreed by all ranks (a full disk may fail one rank's part only): none goes on to
+  // the next collective call while another has given up.
+  if (!all_ok(set >= 0)) {
+    if (set >= 0) H5Dclose(set);
+    throw core::IoError(fmt::format("HDF5: cannot create the dataset {}/{} (is the disk full?)", where, name));
+  }
+  herr_t st = 0;
   const int n = rounds(parts.size());  // collective writes: every rank takes part in every round
-  for (int m = 0; m < n && set >= 0; ++m) {
+  for (int m = 0; m < n; ++m) {
     const auto um = static_cast<std::size_t>(m);
     Selection s;
     select(s, part_or_none(parts, um, global));
@@ -248,11 +262,9 @@ static void write_field(hid_t group, const std::string& where, const std::string
       st = -1;
     H5Pclose(dxpl);
   }
-  if (set >= 0) {
-    put_string(set, "units", units);
-    H5Dclose(set);
-  }
-  if (st < 0) throw core::IoError(fmt::format("HDF5: cannot write the dataset {}/{}", where, name));
+  put_string(set, "units", units);
+  H5Dclose(set);
+  if (!all_ok(st >= 0)) throw core::IoError(fmt::format("HDF5: cannot write the dataset {}/{} (is the disk full?)", where, name));
 }
 
 template <class T>
@@ -312,7 +324,7 @@ void SnapshotWriter::vector(const std::string& group, const std::string& name, c
     H5Dclose(set);
   }
   H5Sclose(space);
-  if (st < 0) throw core::IoError(fmt::format("HDF5: cannot write the dataset {}/{}", group, name));
+  if (!all_ok(st >= 0)) throw core::IoError(fmt::format("HDF5: cannot write the dataset {}/{} (is the disk full?)", group, name));
 }
 
 void SnapshotWriter::attribute(const std::string& group, const std::string& name, const std::string& value) {

@@ -510,3 +510,41 @@ TEST(Snapshots, KilledAtAnyMomentTheRunRestartsToTheSameOutputs) {
   EXPECT_GE(interrupted, 18);
   EXPECT_GE(restarted_from_snapshot, 15);
 }
+
+// A full disk (issue 15): on a 3 MiB tmpfs a run whose next snapshot cannot fit stops with exit 4 and a
+// message naming the space and its last good snapshot, at 1 and at 2 ranks, with no hang and no crash
+// (HDF5 does not survive a full disk inside a parallel write: its collective calls part ways, so the
+// snapshot is refused before it starts). Skipped where a tmpfs cannot be mounted (not root, or a
+// container that forbids it).
+TEST(Snapshots, AFullDiskStopsTheRunWithExit4AtOneAndTwoRanks) {
+  const fs::path mnt = tmp("full_disk");
+  fs::create_directories(mnt);
+  std::string log;
+  if (run("mount -t tmpfs -o size=3m tmpfs " + mnt.string(), log) != 0) GTEST_SKIP() << "cannot mount a tmpfs: " << log;
+  struct Unmount {
+    fs::path m;
+    ~Unmount() {
+      std::string l;
+      freeflight::test::run_command("umount " + m.string(), l);
+    }
+  } unmount{mnt};
+  const std::string c = case_file("validation/taylor_green_overset.yaml") +
+                        " -q --set output.snapshots.every_steps=1 --set output.snapshots.keep=100";
+  for (int ranks : {1, 2}) {
+    const fs::path out = mnt / ("run" + std::to_string(ranks));
+    const int code = run("timeout 120 " + mpi(ranks) + " " + c + " --output " + out.string(), log);
+    EXPECT_EQ(code, 4) << ranks << " ranks\n" << log;
+    EXPECT_NE(log.find("no space for snapshot"), std::string::npos) << log;
+    EXPECT_NE(log.find("intact"), std::string::npos) << log;
+    EXPECT_EQ(log.find("Segmentation"), std::string::npos) << log;
+    std::string newest;
+    for (const auto& e : fs::directory_iterator(out / "snapshots")) {
+      const std::string n = e.path().filename().string();
+      EXPECT_EQ(n.find(".tmp"), std::string::npos) << n;
+      if (n.size() == 20 && n.substr(17) == ".h5" && n > newest) newest = n;
+    }
+    ASSERT_FALSE(newest.empty());
+    EXPECT_EQ(run("h5ls " + (out / "snapshots" / newest).string() + "/blocks", log), 0) << log;  // readable
+    fs::remove_all(out);
+  }
+}

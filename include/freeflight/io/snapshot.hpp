@@ -42,6 +42,10 @@ struct Hyperslab {
   std::size_t size() const { return std::size_t(count[0]) * std::size_t(count[1]) * std::size_t(count[2]); }
 };
 
+/// Whether a snapshot file could not be closed (its data could not reach the disk): HDF5 still holds
+/// it, and finalizing MPI (which finalizes HDF5) would crash; the program then ends without it.
+bool unclosed_files();
+
 /// Writes one snapshot. Every call is collective over MPI_COMM_WORLD (all ranks, same order).
 class SnapshotWriter {
  public:
