@@ -17,7 +17,7 @@ if [ "${FUZZ:-1}" != "0" ]; then
   cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DFREEFLIGHT_FUZZ=ON -DFREEFLIGHT_TESTS=OFF -DFREEFLIGHT_BENCH=OFF >/dev/null
-  cmake --build "$root/build-fuzz" --target fuzz_case_loader -j "$(nproc)"
+  cmake --build "$root/build-fuzz" --target fuzz_case_loader fuzz_snapshot_reader -j "$(nproc)"
   (cd "$root/build-fuzz" && ctest --output-on-failure)
 fi
 
