@@ -9,7 +9,7 @@
 # Run from scratch, the case does both phases itself. The grid, flier and kinematics base set are
 # those of tethered.yaml (a restart refuses a different grid).
 #
-# Values are the paper's Tables 1-3 (../shared/reference/drosophila.yaml). SI units except the grid,
+# Values are the paper's Tables 1-3 (Maeda et al. 2012; docs/frames.md gives the conventions). SI units except the grid,
 # whose lengths are in mean chords c_m. Every key is documented in docs/case-reference.md.
 
 case:

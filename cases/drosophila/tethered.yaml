@@ -8,7 +8,7 @@
 #
 # The wing-body junction is treated crudely (docs/overset.md); the fly's forces are not validated yet.
 #
-# Values are the paper's Tables 1-3 (../shared/reference/drosophila.yaml). SI units except the grid,
+# Values are the paper's Tables 1-3 (Maeda et al. 2012; docs/frames.md gives the conventions). SI units except the grid,
 # whose lengths are in mean chords c_m. Every key is documented in docs/case-reference.md.
 
 case:
