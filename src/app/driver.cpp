@@ -83,15 +83,14 @@ int stopped_during(const char* stage) {
 /// Empty when the case's memory estimate, split over the ranks, fits what this node has available for
 /// each of its ranks (or the system does not say); otherwise what is wrong, for every rank alike.
 std::string memory_shortfall(const config::Derived& d) {
-  const double per_rank = d.memory_bytes / parallel::world_size();
+  const double per_rank = d.memory_bytes / parallel::world_size() + d.memory_bytes_every_rank;
   const double available = core::available_memory_bytes() / parallel::ranks_on_this_node();
   const bool short_here = available > 0 && per_rank > available;
   if (parallel::max_over_ranks(short_here ? 1 : 0) == 0) return "";
   constexpr double GiB = 1024.0 * 1024.0 * 1024.0;
-  return fmt::format("the case needs about {:.1f} GiB per rank ({} points with ghosts x {} doubles over {} rank{}; "
-                     "the dry run's estimate) but {} {:.1f} GiB available per rank: use more ranks (or nodes) or "
-                     "coarser grids",
-                     per_rank / GiB, d.grid_points_with_ghosts, config::kDoublesPerPoint, parallel::world_size(),
+  return fmt::format("the case needs about {:.1f} GiB per rank ({} points with ghosts over {} rank{}; the dry run's "
+                     "estimate) but {} {:.1f} GiB available per rank: use more ranks (or nodes) or coarser grids",
+                     per_rank / GiB, d.grid_points_with_ghosts, parallel::world_size(),
                      parallel::world_size() == 1 ? "" : "s", short_here ? "this node has" : "a node has only",
                      available / GiB);
 }

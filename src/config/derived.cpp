@@ -47,7 +47,13 @@ Derived derive(const CaseConfig& c) {
       d.grid_points += n[0] * n[1] * n[2];
       d.grid_points_with_ghosts += (n[0] + 2 * g) * (n[1] + 2 * g) * (n[2] + 2 * g);
     }
-    d.memory_bytes = static_cast<double>(d.grid_points_with_ghosts) * kDoublesPerPoint * sizeof(double);
+    const double with_ghosts = static_cast<double>(d.grid_points_with_ghosts);
+    if (c.grid->blocks.size() > 1) {
+      d.memory_bytes = with_ghosts * kTileDoublesPerPoint * sizeof(double);
+      d.memory_bytes_every_rank = with_ghosts * kReplicatedDoublesPerPoint * sizeof(double);
+    } else {
+      d.memory_bytes = with_ghosts * kDoublesPerPoint * sizeof(double);
+    }
   }
   return d;
 }
@@ -86,9 +92,18 @@ std::vector<std::string> describe(const CaseConfig& c, const Derived& d) {
   if (c.grid) {
     lines.push_back(fmt::format("grid: {} blocks, {} points ({} with {} ghost layers)", c.grid->blocks.size(),
                                 d.grid_points, d.grid_points_with_ghosts, c.grid->ghost_layers));
-    lines.push_back(fmt::format("memory estimate: {:.1f} MiB for the flow solver over all ranks ({} doubles per point "
-                                "incl. ghosts, from the fly's measured peak; the final report gives the measured one)",
-                                d.memory_bytes / (1024.0 * 1024.0), kDoublesPerPoint));
+    if (d.memory_bytes_every_rank > 0) {
+      lines.push_back(fmt::format(
+          "memory estimate: {:.1f} MiB for the tiles' solvers over all ranks and {:.1f} MiB more on every rank (every "
+          "block's geometry and the connectivity; {} + {} doubles per point incl. ghosts, from the fly's measured peak; "
+          "the final report gives the measured one per rank)",
+          d.memory_bytes / (1024.0 * 1024.0), d.memory_bytes_every_rank / (1024.0 * 1024.0), kTileDoublesPerPoint,
+          kReplicatedDoublesPerPoint));
+    } else {
+      lines.push_back(fmt::format("memory estimate: {:.1f} MiB for the flow solver over all ranks ({} doubles per point "
+                                  "incl. ghosts, from the fly's measured peak; the final report gives the measured one)",
+                                  d.memory_bytes / (1024.0 * 1024.0), kDoublesPerPoint));
+    }
   }
   return lines;
 }

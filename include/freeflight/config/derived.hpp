@@ -33,6 +33,7 @@ struct Derived {
   std::int64_t grid_points = 0;              ///< points over all blocks with known dims
   std::int64_t grid_points_with_ghosts = 0;  ///< the same including ghost layers
   double memory_bytes = 0.0;                 ///< estimate of the flow solver's memory, all ranks together
+  double memory_bytes_every_rank = 0.0;      ///< overset: what every rank holds besides (all blocks' geometry, connectivity)
 };
 
 /// Doubles per grid point (ghosts included) assumed by the memory estimate: coordinates, metrics, area
@@ -40,6 +41,13 @@ struct Derived {
 /// overset connectivity. Measured: the shipped fly peaks at 1 291-1 341 bytes per real point (VmHWM of
 /// bench_fly_step), 1.25 real points per point with ghosts there: about 130 doubles; the estimate adds 5%.
 inline constexpr int kDoublesPerPoint = 136;
+/// Overset cases, solved in tiles (docs/parallel.md): doubles per point with ghosts of the tiles a rank
+/// solves, and of every block, which every rank holds (geometry, the connectivity, the cut tiles'
+/// copies). Measured on the shipped fly (peak RSS, 262 908 points, 1.25 with ghosts per real point):
+/// 403 MiB on one rank, 315 and 266 MiB on two (158 519 and 104 389 points): about 95 + 66 doubles;
+/// the estimate adds 5%.
+inline constexpr int kTileDoublesPerPoint = 100;
+inline constexpr int kReplicatedDoublesPerPoint = 70;
 
 /// Derives the quantities above from a case that passed validate().
 Derived derive(const CaseConfig& config);
