@@ -48,8 +48,8 @@ time:
   steps_per_cycle: 400
 
 flow:                           # the sub-iterations (docs/method.md, "The fly's step"; measured on this grid)
-  max_subiterations: 40         # with the two below: F_x, F_z within 0.73% (RMS) of a 300-sub-iteration
-  wall_block_subiterations: 3   # reference over 40 steps (70 x 1 gave 0.62% for 30% more work, 30 x 3 1.0%)
+  max_subiterations: 45         # with the two below: F_x, F_z, N_y within 0.72/0.71/0.89% (RMS) of a
+  wall_block_subiterations: 3   # 300-sub-iteration reference over 40 steps (40 x 3: 0.82/0.83/1.02%)
   lusgs_relaxation: 0.7         # the sweeps' radii x 0.7 (2.1% at 50 sub-iterations with 1.0, 1.1% with 0.7)
   divergence_tolerance: 1.0e-3  # a step ends early only at residual_drop 1e-3 and max |div u| <= 1e-3 u_ref/c_m
 

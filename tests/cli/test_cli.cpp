@@ -150,7 +150,7 @@ TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
   const fs::path out = scratch("forecast");
   const Result r = run(kTethered + " --dry-run --output " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  const std::string key = "2000 steps x up to 40 sub-iterations x 262908 points (those of body-fitted blocks x 3) at ";
+  const std::string key = "2000 steps x up to 45 sub-iterations x 262908 points (those of body-fitted blocks x 3) at ";
   const std::size_t at = r.output.find(key);
   ASSERT_NE(at, std::string::npos) << r.output;
   const double rate = std::stod(r.output.substr(at + key.size()));
@@ -161,7 +161,7 @@ TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
   std::string unit;
   in >> value >> unit;
   const double seconds = value * (unit == "h" ? 3600.0 : unit == "min" ? 60.0 : 1.0);
-  const double expected = 2000.0 * 40 * (262908 + 2 * 39831) * 1.4 / rate;
+  const double expected = 2000.0 * 45 * (262908 + 2 * 39831) * 1.4 / rate;
   EXPECT_NEAR(seconds / expected, 1.0, 0.06) << r.output;  // the printed rate and time are rounded
   EXPECT_GT(rate, 1e5);
   EXPECT_FALSE(contains(r, "released from its tethered phase"));
@@ -173,7 +173,7 @@ TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
   const Result free = run(std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/drosophila/case1.yaml --dry-run --output " +
                           (out / "case1").string());
   ASSERT_EQ(free.code, 0) << free.output;
-  EXPECT_TRUE(contains(free, "4800 steps x up to 40 sub-iterations")) << free.output;
+  EXPECT_TRUE(contains(free, "4800 steps x up to 45 sub-iterations")) << free.output;
   EXPECT_TRUE(contains(free, "released from its tethered phase at t/T = 5 (step 2000)")) << free.output;
   EXPECT_TRUE(contains(free, "--restart <tethered output>/snapshots/snapshot_00002000.h5")) << free.output;
 }
