@@ -8,12 +8,15 @@
 //   wrench(t_n)  = forces on the body and wing walls (about the CM; N in body axes), SI
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 
 #include "freeflight/app/body_series.hpp"
 #include "freeflight/app/flier_coupling.hpp"
 #include "freeflight/app/flow_system.hpp"
+#include "freeflight/app/remesh.hpp"
 #include "freeflight/app/run_kinds.hpp"
 #include "freeflight/app/run_state.hpp"
 #include "freeflight/app/setup.hpp"
@@ -33,7 +36,8 @@ class FlierRun final : public RunKind {
       : m_c(c), m_d(d), m_fc(c.flow ? *c.flow : config::FlowConfig{}), m_units(flier_units(c, d)),
         m_flow(c, blocks, flow_params(m_fc, d.reynolds)),
         m_body(make_rigid_body(c)), m_mode(make_wrench_mode(c)), m_pose(make_flier_pose(c, d)),
-        m_start(m_pose.global(c.time.start, initial_cm_frame(c))), m_phases(c, d.period) {
+        m_start(m_pose.global(c.time.start, initial_cm_frame(c))), m_phases(c, d.period),
+        m_remesh(remesh_enabled(c), m_flow) {
     for (const auto& b : c.grid->blocks) m_attached.push_back(config::attachment(b));
     m_state = make_initial_state(c, m_body);
   }
@@ -47,6 +51,7 @@ class FlierRun final : public RunKind {
 
   void start() override {
     place(m_c.time.start, cm_frame(m_body, m_state, m_wrench, false), "at the start");
+    m_remesh.set_home(m_flow, m_state.x_G / m_units.length);
     const flow::State q0(m_fc.initial_pressure, m_fc.initial_velocity[0], m_fc.initial_velocity[1],
                          m_fc.initial_velocity[2]);
     m_flow.initialize([&](flow::BlockSolver& s) { s.initialize(q0, m_c.time.start / m_d.t_ref); });
@@ -56,6 +61,11 @@ class FlierRun final : public RunKind {
   }
   std::int64_t restore(const io::SnapshotReader& r) override {
     read_body_state(r, state());
+    if (m_remesh.read(r)) {
+      m_remesh.place(m_flow);
+    } else {
+      m_remesh.set_home(m_flow, m_state.x_G / m_units.length);
+    }
     const double t = r.info().time;
     const bool free = is_free(m_phases.of_snapshot(t, m_d.dt_case));
     place(t, cm_frame(m_body, m_state, m_wrench, free), "at the snapshot's time");
@@ -82,6 +92,10 @@ class FlierRun final : public RunKind {
     if (free) {
       Timers::Scope scope(timers, "dynamics");
       advance_body(n, t);
+    }
+    if (const auto cells = m_remesh.cells_for(m_state.x_G / m_units.length); cells != std::array<int, 3>{0, 0, 0}) {
+      Timers::Scope scope(timers, "remesh");
+      m_remesh.shift(m_flow, cells, m_state.x_G / m_units.length, fmt::format("at step {} (t/T = {:.6g})", n, t / m_d.period));
     }
     {
       Timers::Scope scope(timers, "overset");
@@ -119,13 +133,21 @@ class FlierRun final : public RunKind {
     line.add("res", m_stats.relative_residual, "{:.2e}").add("div", m_stats.max_divergence, "{:.2e}");
     line.add("Fz", m_wrench.F_G.z(), "{:.4e}").add("z", m_state.x_G.z(), "{:.4e}");
   }
-  std::vector<io::XdmfBlock> write_state(io::SnapshotWriter& w) override { return app::write_state(w, state()); }
+  std::vector<io::XdmfBlock> write_state(io::SnapshotWriter& w) override {
+    auto xdmf = app::write_state(w, state());
+    m_remesh.write(w);
+    return xdmf;
+  }
   SnapshotLabel label(std::int64_t, double t) const override {
     return {t / m_d.period, m_phases.of_snapshot(t, m_d.dt_case).name, m_flow.time_levels()};
   }
   std::string finish(std::int64_t, double) override {
     m_cap.report();
     for (const auto& l : m_flow.load_report()) core::logger().info("{}", l);
+    if (m_remesh.enabled()) {
+      const auto& o = m_remesh.offset_cells();
+      core::logger().info("remesh: {} shifts of the background; its offset [{}, {}, {}] cells", m_remesh.shifts(), o[0], o[1], o[2]);
+    }
     return fmt::format("final X = [{:.9g}, {:.9g}, {:.9g}] m; timeseries: {}", m_state.x_G.x(), m_state.x_G.y(),
                        m_state.x_G.z(), (std::filesystem::path(m_c.output.directory) / "timeseries.csv").string());
   }
@@ -133,6 +155,16 @@ class FlierRun final : public RunKind {
  private:
   RunState state() { return RunState{&m_flow, &m_state, &m_wrench, &m_wrench_before}; }
   static bool is_free(const config::PhaseConfig& p) { return config::phase_mode(p) == config::PhaseMode::kFree; }
+  /// grid.remesh applies to runs with a free phase; it needs a Cartesian background.
+  static bool remesh_enabled(const config::CaseConfig& c) {
+    if (!c.grid->remesh || std::none_of(c.phases.begin(), c.phases.end(), is_free)) return false;
+    const auto& bg = c.grid->blocks.front();
+    if (bg.generator != "cartesian") {
+      throw core::InputError(fmt::format("grid.remesh: the background '{}' is a `{}` block; remeshing moves a `cartesian` "
+                                         "one (set grid.remesh: false)", bg.name, bg.generator));
+    }
+    return true;
+  }
 
   void advance_body(std::int64_t n, double t) {
     m_state = m_body.advance(m_state, m_d.dt_case, static_cast<int>(m_c.dynamics->substeps), m_wrench_before, m_wrench, m_mode);
@@ -157,6 +189,7 @@ class FlierRun final : public RunKind {
   const kinematics::FlierPose::Global m_start;  ///< the parts' frames where the grid placed the blocks
   std::vector<config::Attachment> m_attached;
   PhaseLog m_phases;
+  Remesher m_remesh;
   dynamics::RigidState m_state;
   dynamics::Wrench m_wrench, m_wrench_before;  ///< at the last two flow levels
   std::vector<forces::Wrench> m_walls;          ///< each solid's, at the last flow level (about the CM then)

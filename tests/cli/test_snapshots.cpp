@@ -417,6 +417,69 @@ TEST(Snapshots, TetheredFlierInTheFluidRestartsIntoFreeFlightWithItsFlow) {
   EXPECT_GT(std::abs(Z - gravity_only), 1e-3 * std::abs(gravity_only));  // the fluid's force shows
 }
 
+TEST(Snapshots, TheBackgroundFollowsAFreeFlierAcrossSeveralCellsAndRestartsBitwise) {
+  // Remeshing (grid.remesh, on by default; docs/overset.md): the coarse fly launched at 0.5 m/s along x
+  // crosses several background cells (1.333 c_m in the uniform core) in 12 steps. Each time it has moved
+  // a cell from its home the background moves by one cell along x, logged; the CM then lies within a
+  // cell of its home again; the background's coordinates carry the offset; a restart from a snapshot
+  // taken after a shift continues bit for bit; 2 ranks give the 1-rank result exactly; and while the fly
+  // is in the uniform core the forces are those of the same run without remeshing (the flow near the
+  // fly is moved by whole cells, exactly; only the stretched far field is interpolated).
+  const std::string c = case_file("drosophila/tethered.yaml") +
+                        " --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,29,21]'"
+                        " --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]'"
+                        " --set 'grid.blocks[3].dims=[17,19,9]' --set output.snapshots.every_steps=4 --set time.steps=12"
+                        " --set 'phases=[{name: free, mode: free, until_cycle: 2}]' --set 'dynamics.initial.velocity=[0.5,0,-0.2]'";
+  const fs::path full = tmp("remesh_full"), split = tmp("remesh_split"), fixed = tmp("remesh_off");
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + c + " --output " + full.string(), log), 0) << log;
+  const double h = 4.0 / 3.0;  // the coarse background's core cell along x, c_m
+  int shifts = 0;
+  double offset = 0.0;
+  for (std::size_t at = log.find("remesh at step"); at != std::string::npos; at = log.find("remesh at step", at + 1)) {
+    const std::string line = log.substr(at, log.find('\n', at) - at);
+    EXPECT_NE(line.find("moved by [1, 0, 0] cells"), std::string::npos) << line;
+    const double cm = std::stod(line.substr(line.find("CM at [") + 7));
+    offset = std::stod(line.substr(line.find("offset is now [") + 15));
+    EXPECT_NEAR(offset, (shifts + 1) * h, 1e-4) << line;
+    EXPECT_GE(cm - offset, 0.0) << line;
+    EXPECT_LT(cm - offset, h) << line;
+    ++shifts;
+  }
+  EXPECT_GE(shifts, 2) << log;
+  std::string dump;
+  ASSERT_EQ(run("h5dump -d /blocks/background/x -s 0,0,0 -c 1,1,1 " + snap(full, 12), dump), 0) << dump;
+  EXPECT_NEAR(std::stod(dump.substr(dump.find("(0,0,0):") + 8)), -30.0 + offset, 1e-9) << dump;
+
+  ASSERT_EQ(run(bin() + " " + c + " --output " + split.string() + " --restart " + snap(full, 4), log), 0) << log;
+  EXPECT_EQ(h5diff(snap(full, 12), snap(split, 12), "/blocks"), 0);
+  EXPECT_EQ(h5diff(snap(full, 12), snap(split, 12), "/rigid_body"), 0);
+  EXPECT_EQ(h5diff(snap(full, 12), snap(split, 12), "/remesh"), 0);
+  EXPECT_EQ(slurp(full / "forces.csv"), slurp(split / "forces.csv"));
+  EXPECT_EQ(slurp(full / "timeseries.csv"), slurp(split / "timeseries.csv"));
+
+  const fs::path one = tmp("remesh_tiles1"), two = tmp("remesh_tiles2");
+  const std::string tiles = " --set flow.tile_points=3000 -q --set time.steps=8";
+  ASSERT_EQ(run(bin() + " " + c + tiles + " --output " + one.string(), log), 0) << log;
+  ASSERT_EQ(run(mpi(2) + " " + c + tiles + " --output " + two.string(), log), 0) << log;
+  EXPECT_EQ(h5diff(snap(one, 8), snap(two, 8), "/blocks"), 0);
+  EXPECT_EQ(h5diff(snap(one, 8), snap(two, 8), "/rigid_body"), 0);
+
+  std::string off;
+  ASSERT_EQ(run(bin() + " " + c + " --set grid.remesh=false --output " + fixed.string(), off), 0) << off;
+  EXPECT_EQ(off.find("remesh at step"), std::string::npos) << off;
+  const auto a = freeflight::test::read_csv_rows(full / "forces.csv"), b = freeflight::test::read_csv_rows(fixed / "forces.csv");
+  ASSERT_EQ(a.size(), b.size());
+  std::array<double, 4> largest{0, 0, 0, 0};
+  for (const auto& r : b)
+    for (int m = 3; m < 6; ++m) largest[static_cast<std::size_t>(r[2])] = std::max(largest[static_cast<std::size_t>(r[2])], std::abs(r[m]));
+  for (std::size_t n = 0; n < a.size(); ++n) {
+    if (a[n][0] > 11) continue;  // at step 12 the fly without remeshing has left the uniform core
+    for (int m = 3; m < 6; ++m)
+      EXPECT_NEAR(a[n][m], b[n][m], 0.01 * largest[static_cast<std::size_t>(a[n][2])]) << "step " << a[n][0] << " block " << a[n][2];
+  }
+}
+
 TEST(Snapshots, CtrlCStopsLikeSigterm) {
   // SIGINT once the run is stepping: a snapshot, the restart hint and exit 0, as for SIGTERM.
   const fs::path cut = tmp("sigint");

@@ -15,6 +15,7 @@
 
 #include "freeflight/config/case_config.hpp"
 #include "freeflight/config/options.hpp"
+#include "freeflight/core/rotation.hpp"
 #include "freeflight/flow/solver.hpp"
 #include "freeflight/forces/surface.hpp"
 #include "freeflight/io/snapshot.hpp"
@@ -109,6 +110,16 @@ class FlowSystem {
   void moved(const std::string& when);
   /// Connects overset blocks where they are (the start, without motion); nothing for one block.
   void connect(const std::string& when);
+
+  /// Remeshing (remesh.hpp): block b, a fixed Cartesian block, placed rigidly at `offset` (L_ref, global
+  /// axes) from where the grid made it, its tiles with it; its state is not touched. Call moved() next.
+  void place_block(std::size_t b, const core::Vec3& offset);
+  /// Remeshing: block b's state (both time levels) follows the fluid while its grid moves by `shift`
+  /// (L_ref, along its grid lines, which must be the global axes): every point takes the values at its
+  /// new place from the old grid (line_shift: an index shift where the cells are as long as the shift),
+  /// and the last connectivity's iblank moves with it by `cells`; then halos and boundary conditions.
+  /// place_block next (collective).
+  void shift_block_state(std::size_t b, const core::Vec3& shift, const std::array<int, 3>& cells);
 
   /// Every block to the state f (uniform q0, or a field of x) at time t, the fringes filled.
   void initialize(const std::function<void(flow::BlockSolver&)>& set);

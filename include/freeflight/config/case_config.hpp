@@ -347,12 +347,17 @@ struct BlockConfig {
 struct GridConfig {
   std::int64_t ghost_layers = 2;
   std::vector<BlockConfig> blocks;
+  bool remesh = true;
 
   template <class V>
   void fields(V& v) {
     v("ghost_layers", ghost_layers, "", Rule::range(2, 4),
       "Ghost (and overset fringe) layers around every block; the third-order stencil needs 2.");
     v("blocks", blocks, "", Rule::any().sizes(1, 64).must(), "The structured blocks, background first.");
+    v("remesh", remesh, "", Rule::any(),
+      "Fliers in the fluid, free phases: the background (the first block, `cartesian`) moves by whole cells of its "
+      "uniform core whenever the CM has moved a cell away from its place in it, its flow moved with it, so that the "
+      "flier's blocks stay in the uniform region (the paper's remeshing; docs/overset.md). false: it stays.");
   }
 };
 
