@@ -63,7 +63,7 @@ mpiexec -n 1 "$ff" cases/drosophila/case1.yaml --output "$out/case1" --set dynam
   --restart "$out/tethered/snapshots/snapshot_00002000.h5" 2>&1 | grep -E "restart|phase=|done"
 
 echo "== 6. the fly in the fluid, coarse: one tethered cycle, then free flight from its snapshot =="
-coarse=(--set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,29,21]'
+coarse=(--set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,30,21]'
         --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]'
         --set output.snapshots.every_steps=8)
 mpiexec -n 1 "$ff" cases/drosophila/tethered.yaml --output "$out/fly_tethered" "${coarse[@]}" \

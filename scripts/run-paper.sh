@@ -38,7 +38,7 @@ opts=(--set dynamics.aerodynamics="$model" --set output.snapshots.every_cycles=1
 spc=400
 if [ "$coarse" = 1 ]; then
   spc=8
-  opts+=(--set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,29,21]'
+  opts+=(--set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,30,21]'
          --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]')
 fi
 snap() { printf '%s/snapshots/snapshot_%08d.h5' "$1" "$2"; }

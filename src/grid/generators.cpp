@@ -36,6 +36,39 @@ double side_ratio(double h, int N, double L, double rmax) {
 
 }  // namespace
 
+namespace {
+
+/// The axis of stretched_axis with Nc uniform core cells of [ua, ub], the side cells split so that the
+/// larger side ratio is smallest (`equal_sides`: only as many on both sides); empty when none fits.
+std::vector<double> axis_with_core(int n, double a, double b, double ua, double ub, int Nc, double max_ratio,
+                                   bool equal_sides) {
+  const int cells = n - 1;
+  const double Lc = ub - ua, Ll = ua - a, Lr = b - ub, h = Lc / Nc;
+  int best_l = -1;
+  double best_r = std::numeric_limits<double>::infinity(), rl_best = 1, rr_best = 1;
+  for (int Nl = 0; Nl <= cells - Nc; ++Nl) {
+    const int Nr = cells - Nc - Nl;
+    if (equal_sides && Nl != Nr) continue;
+    const double rl = side_ratio(h, Nl, Ll, max_ratio), rr = side_ratio(h, Nr, Lr, max_ratio);
+    if (rl < 1.0 || rr < 1.0 || !std::isfinite(rl) || !std::isfinite(rr)) continue;
+    if (std::max(rl, rr) < best_r) best_r = std::max(rl, rr), best_l = Nl, rl_best = rl, rr_best = rr;
+  }
+  if (best_l < 0) return {};
+  const int Nl = best_l, Nr = cells - Nc - Nl;
+  std::vector<double> x(n);
+  x[Nl] = ua;
+  for (int m = 1; m <= Nc; ++m) x[Nl + m] = ua + Lc * m / Nc;
+  double dx = h;
+  for (int m = 1; m <= Nl; ++m) x[Nl - m] = x[Nl - m + 1] - (dx *= rl_best);
+  dx = h;
+  for (int m = 1; m <= Nr; ++m) x[Nl + Nc + m] = x[Nl + Nc + m - 1] + (dx *= rr_best);
+  x.front() = a;  // remove the bisection's last rounding
+  x.back() = b;
+  return x;
+}
+
+}  // namespace
+
 std::vector<double> stretched_axis(int n, double a, double b, std::optional<double> ua, std::optional<double> ub,
                                    double max_ratio, const std::string& what) {
   const int cells = n - 1;
@@ -44,29 +77,15 @@ std::vector<double> stretched_axis(int n, double a, double b, std::optional<doub
     for (int i = 0; i < n; ++i) x[i] = a + (b - a) * i / cells;
     return x;
   }
-  const double Lc = *ub - *ua, Ll = *ua - a, Lr = b - *ub;
-  for (int Nc = cells; Nc >= 1; --Nc) {  // the finest core spacing that fits wins
-    const double h = Lc / Nc;
-    int best_l = -1;
-    double best_r = std::numeric_limits<double>::infinity(), rl_best = 1, rr_best = 1;
-    for (int Nl = 0; Nl <= cells - Nc; ++Nl) {
-      const int Nr = cells - Nc - Nl;
-      const double rl = side_ratio(h, Nl, Ll, max_ratio), rr = side_ratio(h, Nr, Lr, max_ratio);
-      if (rl < 1.0 || rr < 1.0 || !std::isfinite(rl) || !std::isfinite(rr)) continue;
-      if (std::max(rl, rr) < best_r) best_r = std::max(rl, rr), best_l = Nl, rl_best = rl, rr_best = rr;
-    }
-    if (best_l < 0) continue;
-    const int Nl = best_l, Nr = cells - Nc - Nl;
-    std::vector<double> x(n);
-    x[Nl] = *ua;
-    for (int m = 1; m <= Nc; ++m) x[Nl + m] = *ua + Lc * m / Nc;
-    double dx = h;
-    for (int m = 1; m <= Nl; ++m) x[Nl - m] = x[Nl - m + 1] - (dx *= rl_best);
-    dx = h;
-    for (int m = 1; m <= Nr; ++m) x[Nl + Nc + m] = x[Nl + Nc + m - 1] + (dx *= rr_best);
-    x.front() = a;  // remove the bisection's last rounding
-    x.back() = b;
-    return x;
+  // The finest core spacing that fits wins. A core centred in the axis first tries grids with as many
+  // cells on both sides (a point on the centre when the core's count is even): a flow symmetric about
+  // the centre, e.g. a wake on its axis, then meets the same grid on both sides (docs/grid.md).
+  const double Ll = *ua - a, Lr = b - *ub;
+  const bool centred = std::abs(Ll - Lr) <= 1e-12 * std::max({1.0, Ll, Lr});
+  for (const bool equal_sides : {true, false}) {
+    if (equal_sides && !centred) continue;
+    for (int Nc = cells; Nc >= 1; --Nc)
+      if (auto x = axis_with_core(n, a, b, *ua, *ub, Nc, max_ratio, equal_sides); !x.empty()) return x;
   }
   throw core::InputError(fmt::format(
       "{}: {} points cannot cover [{}, {}] with a uniform core [{}, {}] and stretching ratio <= {}: give more "

@@ -50,7 +50,7 @@ grep -q "lift_factor = 0.5000, drag_factor = 0.8000" <<<"$fit" || fail "calibrat
 # prints, not physics: these grids at T/40 give about twice the shipped case's coefficients): the CFD on the
 # demonstration grids, the model with its translational terms alone.
 coarse=(--set time.steps_per_cycle=40 --set time.steps=20 --set flow.max_subiterations=10
-        --set 'grid.blocks[0].dims=[25,29,21]' --set 'grid.blocks[1].dims=[17,17,7]'
+        --set 'grid.blocks[0].dims=[25,30,21]' --set 'grid.blocks[1].dims=[17,17,7]'
         --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]')
 "$bin" "$src/cases/validation/revolving_wing.yaml" --output "$tmp/rw" --quiet "${coarse[@]}" >/dev/null
 "$bin" "$src/cases/validation/revolving_wing.yaml" --output "$tmp/rw_qs" --quiet --set time.steps_per_cycle=40 \

@@ -17,7 +17,7 @@ import re, sys
 text = open(sys.argv[1]).read()
 block = re.search(r"## Running\n\n```sh\n(.*?)```", text, re.S).group(1)
 small = {
-    "cases/drosophila/tethered.yaml": "--set time.steps=2 --set 'grid.blocks[0].dims=[25,29,21]' --set 'grid.blocks[1].dims=[17,17,7]' "
+    "cases/drosophila/tethered.yaml": "--set time.steps=2 --set 'grid.blocks[0].dims=[25,30,21]' --set 'grid.blocks[1].dims=[17,17,7]' "
                                       "--set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]' --set flow.max_subiterations=5",
     "cases/validation/cavity.yaml": "--set 'grid.blocks[0].dims=[21,21,3]' --set flow.steady_max_iterations=300",
     "cases/validation/stokes_plate.yaml": "--set time.steps=20",

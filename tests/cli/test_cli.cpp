@@ -550,7 +550,7 @@ TEST(Cli, HelpHasOneUsageBlock) {
 TEST(Cli, WallBlockSubiterationsConvergeTheFlyInFewerSystemSubiterations) {
   const fs::path out = scratch("wall_block");
   const std::string fly = kCases + "drosophila/tethered.yaml -q --set time.steps=2 --set output.snapshots.every_steps=0 "
-                          "--set 'grid.blocks[0].dims=[25,29,21]' --set 'grid.blocks[1].dims=[17,17,7]' "
+                          "--set 'grid.blocks[0].dims=[25,30,21]' --set 'grid.blocks[1].dims=[17,17,7]' "
                           "--set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]' "
                           "--set flow.max_subiterations=2000 --set flow.residual_drop=1e-6 --set flow.divergence_tolerance=1e-4";
   double subits[2][2] = {}, F[2][2][3] = {};

@@ -360,7 +360,7 @@ TEST(Snapshots, TetheredFlierInTheFluidRestartsIntoFreeFlightWithItsFlow) {
   // flow (every block's p, u, v, w at both time levels, iblank) and continues bit for bit: flow,
   // rigid body, time series and forces.
   const std::string grid =
-      " -q --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,29,21]'"
+      " -q --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,30,21]'"
       " --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]'"
       " --set output.snapshots.every_steps=8";
   const std::string both = " --set 'phases=[{name: tethered, mode: tethered, until_cycle: 1}, {name: free, mode: free, "
@@ -426,7 +426,7 @@ TEST(Snapshots, TheBackgroundFollowsAFreeFlierAcrossSeveralCellsAndRestartsBitwi
   // is in the uniform core the forces are those of the same run without remeshing (the flow near the
   // fly is moved by whole cells, exactly; only the stretched far field is interpolated).
   const std::string c = case_file("drosophila/tethered.yaml") +
-                        " --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,29,21]'"
+                        " --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,30,21]'"
                         " --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]'"
                         " --set 'grid.blocks[3].dims=[17,19,9]' --set output.snapshots.every_steps=4 --set time.steps=12"
                         " --set 'phases=[{name: free, mode: free, until_cycle: 2}]' --set 'dynamics.initial.velocity=[0.5,0,-0.2]'";

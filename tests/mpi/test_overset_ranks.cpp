@@ -94,7 +94,7 @@ TEST(OversetRanks, ARestartOnAnotherRankCountContinuesBitwise) {
 // and 3 and 4 (one run through both phases), the background in 4 tiles.
 TEST(OversetRanks, TheCoarseFlyIsTheSameAtAnyRankCountAndRestartsIntoFreeFlightOnTwo) {
   const std::string grid =
-      " -q --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,29,21]'"
+      " -q --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,30,21]'"
       " --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]'"
       " --set output.snapshots.every_steps=8 --set flow.tile_points=4000";
   const std::string both = " --set 'phases=[{name: tethered, mode: tethered, until_cycle: 1}, {name: free, mode: free, "

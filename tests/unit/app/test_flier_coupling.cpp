@@ -133,7 +133,7 @@ struct CoarseFly {
   std::vector<config::Attachment> attached;
   CoarseFly() {
     std::vector<config::Override> o;
-    for (const char* s : {"grid.blocks[0].dims=[25,29,21]", "grid.blocks[1].dims=[17,17,7]",
+    for (const char* s : {"grid.blocks[0].dims=[25,30,21]", "grid.blocks[1].dims=[17,17,7]",
                           "grid.blocks[2].dims=[17,19,9]", "grid.blocks[3].dims=[17,19,9]"})
       o.push_back(config::parse_override(s));
     const std::string file = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/drosophila/tethered.yaml";

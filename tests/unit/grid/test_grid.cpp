@@ -160,6 +160,18 @@ TEST(Cartesian, UniformCoreAndSmoothStretching) {
   EXPECT_THROW(stretched_axis(11, -30.0, 30.0, -4.0, 4.0, 1.2, "x"), core::InputError);
 }
 
+TEST(Cartesian, ACentredCoreKeepsTheAxisSymmetric) {
+  // A box 24 wide with the core [-1.1, 1.1] (the sphere's box with its walls 12 D away): with 51 points
+  // the finest core that fits (15 cells, 17 and 18 beside it) puts no point on the axis and shifts the
+  // grid by half a cell; the generator takes the finest core with equal sides instead: 14 cells (the
+  // shipped sphere box's 0.157) with 18 on each side, and a point at 0.
+  const auto x = stretched_axis(51, -12.0, 12.0, -1.1, 1.1, 1.15, "y");
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], -x[x.size() - 1 - i], 1e-12) << i;
+  EXPECT_NEAR(x[25], 0.0, 1e-15);
+  EXPECT_NEAR(x[26] - x[25], 2.2 / 14, 1e-12);
+  for (std::size_t i = 2; i < x.size(); ++i) EXPECT_LE((x[i] - x[i - 1]) / (x[i - 1] - x[i - 2]), 1.15 + 1e-9) << i;
+}
+
 TEST(Shapes, WingPlanformAreaAndBodyLength) {
   // The generated wing surface (k = 0) projected on its plane: area of the upper half.
   const double L = 1.0;
