@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The plot scripts' --out (issue 15 item 8): a file for one figure, a folder for several, beside the data
 # without --out (never the current folder), a .png refused where several figures are drawn; the README's
-# glob of snapshots works.  plot_scripts.sh BUILD_DIR SOURCE_DIR SCRATCH
+# glob of snapshots works; and the analysis scripts' printed lines (control_volume.py checked on the sphere).
+# plot_scripts.sh BUILD_DIR SOURCE_DIR SCRATCH
 set -euo pipefail
 bin=$1/bin/freeflight; src=$2; tmp=$3
 rm -rf "$tmp"; mkdir -p "$tmp/cwd"; cd "$tmp/cwd"
@@ -64,5 +65,18 @@ grep -Eq "^revolving_wing alpha_deg=45 window=0.15-0.35 C_L=[0-9.]+ C_L_dickinso
 $py "$src/scripts/revolving_wing.py" "$tmp/rw" "$tmp/rw_qs" --out "$tmp/rwfig/" --csv "$tmp/rw/cl.csv" >/dev/null
 [ -f "$tmp/rwfig/revolving_wing.png" ] && [ -f "$tmp/rw/cl.csv" ] || fail "revolving_wing: --out folder or --csv"
 if $py "$src/scripts/revolving_wing.py" "$tmp/rw_qs" "$tmp/rw_qs" 2>/dev/null; then fail "revolving_wing: a model run as the CFD"; fi
+# control_volume.py on the shipped sphere, converged: the momentum theorem on a box round it gives its drag
+# within 10% (measured -7.6%, the overset interface making 0.026 of volume inside; docs/overset.md).
+"$bin" "$src/cases/validation/sphere_re100.yaml" --output "$tmp/sphere" --quiet >/dev/null
+cv=$($py "$src/scripts/control_volume.py" "$tmp"/sphere/snapshots/snapshot_*.h5 --box -2.5 -2.5 -2.5 2.5 2.5 2.5)
+$py - "$cv" "$tmp/sphere/forces.csv" <<'PY' || fail "control_volume: $cv"
+import re, sys
+line, forces = sys.argv[1], open(sys.argv[2]).read().strip().splitlines()
+flux = float(re.search(r'volume_flux_out=(\S+)', line).group(1)); fx = float(re.search(r' Fx=(\S+)', line).group(1))
+wall = float(forces[-1].split(',')[3])
+sys.exit(0 if abs(fx - wall) < 0.1 * wall and abs(flux) < 0.05 else 1)
+PY
+if $py "$src/scripts/control_volume.py" "$tmp"/sphere/snapshots/snapshot_*.h5 --box 1 0 0 0 1 1 2>/dev/null; then
+  fail "control_volume: an empty box"; fi
 [ -z "$(ls -A "$tmp/cwd")" ] || fail "something was written into the current folder: $(ls "$tmp/cwd")"
 echo "plot_scripts.sh: all forms of --out as documented"
