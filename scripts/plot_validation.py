@@ -11,7 +11,7 @@
   scripts/plot_validation.py taylor_green_line output/tgo        # u, v on the lines against the exact field
 
   build/bin/freeflight cases/validation/sphere_re100.yaml --output output/sphere
-  scripts/plot_validation.py sphere output/sphere                # C_D (Clift, Grace & Weber at the case's Re), L_s / D
+  scripts/plot_validation.py sphere output/sphere                # C_D (Clift, Grace & Weber at the case's Re), L_s / D, separation angle
 
 Prints the comparison figures (relative energy error; amplitude and phase errors at the three depths,
 fitted over the last period) and writes OUTPUT/CASE.png. Reads nu from OUTPUT/case.resolved.yaml.
@@ -171,6 +171,44 @@ def reynolds_of(out):
     return float(m.group(1))
 
 
+def separation_angle(out):
+    """Angle from the front stagnation point where the meridional velocity on the first layer of nodes off
+    the sphere's wall (the newest snapshot's `sphere` block, flow along +x) turns back; None without one."""
+    import glob
+    snaps = sorted(glob.glob(os.path.join(out, "snapshots", "snapshot_*.h5")))
+    if not snaps:
+        return None
+    import h5py
+    with h5py.File(snaps[-1], "r") as f:
+        if "blocks/sphere" not in f:
+            return None
+        b = f["blocks/sphere"]
+        X = np.stack([b[c][1] for c in "xyz"], -1).reshape(-1, 3)
+        centre = np.stack([b[c][0] for c in "xyz"], -1).reshape(-1, 3).mean(axis=0)
+        U = np.stack([b[c][1] for c in "uvw"], -1).reshape(-1, 3)
+    r = X - centre
+    rhat = r / np.linalg.norm(r, axis=1)[:, None]
+    front = np.array([-1.0, 0.0, 0.0])
+    cos = np.clip(rhat @ front, -1.0, 1.0)
+    theta = np.degrees(np.arccos(cos))
+    sin = np.sqrt(np.maximum(1.0 - cos * cos, 1e-30))
+    perp = (rhat - cos[:, None] * front) / sin[:, None]
+    e_theta = -sin[:, None] * front + cos[:, None] * perp
+    u_theta = np.einsum("ij,ij->i", U, e_theta)
+    edges = np.arange(0.0, 181.0, 3.0)
+    mids, means = [], []
+    for a, c in zip(edges[:-1], edges[1:]):
+        sel = (theta >= a) & (theta < c)
+        if sel.any():
+            mids.append(0.5 * (a + c)), means.append(u_theta[sel].mean())
+    mids, means = np.array(mids), np.array(means)
+    i = np.where((mids[:-1] > 60) & (means[:-1] > 0) & (means[1:] <= 0))[0]
+    if not len(i):
+        return None
+    k = i[0]
+    return mids[k] + (mids[k + 1] - mids[k]) * means[k] / (means[k] - means[k + 1])
+
+
 def sphere(out, png):
     Re = reynolds_of(out)
     ref = sphere_cd(Re)
@@ -193,6 +231,10 @@ def sphere(out, png):
             x0 = x[i[0]] + (x[i[0] + 1] - x[i[0]]) * (-u[i[0]]) / (u[i[0] + 1] - u[i[0]])
             print(f"sphere: recirculation length L_s / D = {x0 - 0.5:.3f} "
                   f"({f'published {bubble[0]} (Johnson & Patel)' if bubble else 'no published value held for this Re'})")
+    theta_s = separation_angle(out)
+    if theta_s is not None:
+        print(f"sphere: separation angle {theta_s:.1f} deg from the front stagnation point "
+              f"({f'published about {bubble[1]:g} (Johnson & Patel)' if bubble else 'no published value held for this Re'})")
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     ax[0].plot(f["step"], f["Fx"] / q, "-")
     if ref:

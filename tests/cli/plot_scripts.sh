@@ -76,6 +76,10 @@ flux = float(re.search(r'volume_flux_out=(\S+)', line).group(1)); fx = float(re.
 wall = float(forces[-1].split(',')[3])
 sys.exit(0 if abs(fx - wall) < 0.1 * wall and abs(flux) < 0.05 else 1)
 PY
+# ... and plot_validation.py finds its separation angle within 3 deg of Johnson & Patel's 127 (measured 126.9).
+sep=$($py "$src/scripts/plot_validation.py" sphere "$tmp/sphere" | grep "separation angle" || true)
+$py -c "import re,sys; a=float(re.search(r'angle ([0-9.]+) deg', sys.argv[1]).group(1)); sys.exit(abs(a-127)>3)" "$sep" \
+  || fail "plot_validation sphere: separation angle: $sep"
 if $py "$src/scripts/control_volume.py" "$tmp"/sphere/snapshots/snapshot_*.h5 --box 1 0 0 0 1 1 2>/dev/null; then
   fail "control_volume: an empty box"; fi
 [ -z "$(ls -A "$tmp/cwd")" ] || fail "something was written into the current folder: $(ls "$tmp/cwd")"
