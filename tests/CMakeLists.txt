@@ -132,7 +132,7 @@ set_tests_properties(cluster_scripts_slurm_stub PROPERTIES LABELS cli TIMEOUT 30
 if(FREEFLIGHT_BENCH)
   add_test(NAME bench_fly_step_format
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_format.sh
-            "^fly_step ranks=1 points=23062 seconds_per_step=[0-9.e+-]+ subiterations_median=[0-9.e+-]+ residual_drop_median=[0-9.e+-]+ div_max_median=[0-9.e+-]+ peak_rss_bytes_per_point=[0-9.e+-]+$"
+            "^fly_step ranks=1 points=23587 seconds_per_step=[0-9.e+-]+ subiterations_median=[0-9.e+-]+ residual_drop_median=[0-9.e+-]+ div_max_median=[0-9.e+-]+ peak_rss_bytes_per_point=[0-9.e+-]+$"
             $<TARGET_FILE:bench_fly_step> --steps 2 --set flow.max_subiterations=5
             --set "grid.blocks[0].dims=[25,30,21]" --set "grid.blocks[1].dims=[17,17,7]"
             --set "grid.blocks[2].dims=[17,19,9]" --set "grid.blocks[3].dims=[17,19,9]")
