@@ -83,4 +83,5 @@ target_compile_options(freeflight_flow PRIVATE -fno-math-errno -fno-trapping-mat
 option(FREEFLIGHT_NATIVE "Build the flow kernels for this machine's instruction set (-march=native; not portable)" OFF)
 if(FREEFLIGHT_NATIVE)
   target_compile_options(freeflight_flow PRIVATE -march=native)
+  target_compile_definitions(freeflight_flow PRIVATE FREEFLIGHT_NATIVE_BUILD)
 endif()

@@ -219,6 +219,8 @@ void FlowSystem::rebuild_connectivity(const std::string& when) {
   for (std::size_t n = 0; n < size(); ++n) views.push_back({m_blocks[n].get(), m_roles[n]});
   overset::Options o;
   if (!first) o.previous = &m_conn;
+  // Every rank holds every block: the searches are split over the ranks and their results shared.
+  o.split = {parallel::world_rank(), parallel::world_size(), parallel::all_gather};
   m_conn = overset::connect(views, o);
   ++m_generation;
   if (!m_conn.problems.empty()) {

@@ -8,6 +8,17 @@
 #include <cmath>
 #include <cstddef>
 
+/// The hot loops' functions are compiled twice, for AVX2 and for the baseline (SSE2), and the loader
+/// picks the first the processor has (GCC's target_clones, an ifunc): the portable binary runs the wide
+/// vectors where they exist. AVX2 without FMA: every operation is the same IEEE operation on wider
+/// registers (no contraction, no reassociation), so both versions give the same bits. A -march=native
+/// build (FREEFLIGHT_NATIVE) compiles one version for the machine instead.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && !defined(FREEFLIGHT_NATIVE_BUILD)
+#define FREEFLIGHT_HOT_LOOPS [[gnu::target_clones("avx2", "default")]]
+#else
+#define FREEFLIGHT_HOT_LOOPS
+#endif
+
 namespace freeflight::flow::kernels {
 
 /// The primitive state (p, u, v, w) at a point or a face side.

@@ -35,7 +35,7 @@ struct TermInputs {
 
 }  // namespace
 
-void BlockSolver::prepare_preconditioner() {
+FREEFLIGHT_HOT_LOOPS void BlockSolver::prepare_preconditioner() {
   const double beta = m_p.beta, omega = m_p.lusgs_relaxation, cfl = m_p.cfl;
   const double time_coef = m_dt > 0 ? (m_levels >= 2 ? 1.5 : 1.0) / m_dt : 0.0;
   const std::size_t N = m_block.size();
@@ -73,7 +73,7 @@ void BlockSolver::prepare_preconditioner() {
   for (std::size_t p = 0; p < N; ++p) m_work_solved[p] = solved(p) ? 1 : 0;
 }
 
-void BlockSolver::sweeps(const std::array<std::vector<double>, 4>& rhs_in, double rhs_sign) {
+FREEFLIGHT_HOT_LOOPS void BlockSolver::sweeps(const std::array<std::vector<double>, 4>& rhs_in, double rhs_sign) {
   const grid::Dims n = m_block.dims();
   const std::ptrdiff_t sj = m_block.ext_i(), sk = sj * m_block.ext_j();
   TermInputs t[3];
@@ -134,7 +134,7 @@ void BlockSolver::sweeps(const std::array<std::vector<double>, 4>& rhs_in, doubl
     }
 }
 
-void BlockSolver::lusgs() {
+FREEFLIGHT_HOT_LOOPS void BlockSolver::lusgs() {
   prepare_preconditioner();
   sweeps(m_res, -1.0);  // -1.0 * r is -r exactly
   for (std::size_t p = 0; p < m_block.size(); ++p) {

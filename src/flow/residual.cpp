@@ -34,7 +34,7 @@ inline double muscl_left(double dm, double dc, double kappa) {
 /// Fluxes (Roe + MUSCL, viscous Laplacian with cross derivatives) of `count` faces of direction D whose
 /// first points are p, p + 1, ...: F[c][m] for the face at p + m.
 template <int D, Limiter L>
-void face_fluxes(const FaceInputs& in, std::size_t p, int count, double* const F[4]) {
+[[gnu::always_inline]] inline void face_fluxes(const FaceInputs& in, std::size_t p, int count, double* const F[4]) {
   const std::ptrdiff_t s = in.stride[D];
   const double beta = in.beta, kappa = in.kappa;
   const double *q0 = in.q[0] + p, *q1 = in.q[1] + p, *q2 = in.q[2] + p, *q3 = in.q[3] + p;
@@ -73,7 +73,7 @@ void face_fluxes(const FaceInputs& in, std::size_t p, int count, double* const F
 }
 
 template <int D>
-void face_fluxes(Limiter limiter, const FaceInputs& in, std::size_t p, int count, double* const F[4]) {
+[[gnu::always_inline]] inline void face_fluxes(Limiter limiter, const FaceInputs& in, std::size_t p, int count, double* const F[4]) {
   switch (limiter) {
     case Limiter::kNone: return face_fluxes<D, Limiter::kNone>(in, p, count, F);
     case Limiter::kMinmod: return face_fluxes<D, Limiter::kMinmod>(in, p, count, F);
@@ -83,7 +83,7 @@ void face_fluxes(Limiter limiter, const FaceInputs& in, std::size_t p, int count
 
 }  // namespace
 
-void BlockSolver::compute_residual() {
+FREEFLIGHT_HOT_LOOPS void BlockSolver::compute_residual() {
   const grid::Dims n = m_block.dims();
   const std::ptrdiff_t si = 1, sj = m_block.ext_i(), sk = static_cast<std::ptrdiff_t>(sj) * m_block.ext_j();
   auto inputs = [&](int d) {
@@ -139,7 +139,7 @@ void BlockSolver::compute_residual() {
       for (int c = 0; c < 4; ++c) r[c][p] = 0.0;
 }
 
-void BlockSolver::add_time_terms() {
+FREEFLIGHT_HOT_LOOPS void BlockSolver::add_time_terms() {
   if (m_dt <= 0) return;
   const bool bdf2 = m_levels >= 2;
   const double c0 = bdf2 ? 1.5 : 1.0, c1 = bdf2 ? 2.0 : 1.0, c2 = bdf2 ? 0.5 : 0.0;

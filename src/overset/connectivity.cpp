@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
 #include <numbers>
 
 namespace freeflight::overset {
@@ -125,8 +127,12 @@ double Solid::winding(const Vec3& x) const {
   return w / (4.0 * std::numbers::pi);
 }
 
+bool Solid::in_box(const Vec3& x) const {
+  return (x.array() >= m_lo.array()).all() && (x.array() <= m_hi.array()).all();
+}
+
 bool Solid::inside(const Vec3& x) const {
-  if ((x.array() < m_lo.array()).any() || (x.array() > m_hi.array()).any()) return false;
+  if (!in_box(x)) return false;
   return std::abs(winding(x)) > 0.5;
 }
 
@@ -245,52 +251,162 @@ struct Candidate {
   bool interior = false;  ///< no corner is a solid point or an outer receiver of the donor block
 };
 
-}  // namespace
+/// The real points of each block that this part computes: a run [lo, hi) of the block's real points
+/// in (k, j, i) order, the parts' runs cut from all blocks' real points in block order.
+struct PartRuns {
+  std::vector<std::size_t> lo, hi;
+};
 
-Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
-  const int nb = static_cast<int>(blocks.size());
-  Connectivity out;
-  out.iblank.resize(nb);
-  out.counts.resize(nb);
-  std::vector<std::vector<char>> solid(nb), forced(nb), covered(nb), at_wall(nb), near_wall(nb);
-  std::vector<std::vector<short>> owner(nb);  ///< the block whose solid holds a solid point
-  std::vector<std::optional<Solid>> solids(nb);
-  std::vector<CellFinder> finders;
-  finders.reserve(blocks.size());
-  for (int b = 0; b < nb; ++b) {
-    if (encloses_solid(blocks[b])) solids[b].emplace(*blocks[b].block);
-    finders.emplace_back(blocks[b]);
+PartRuns part_runs(const std::vector<BlockView>& blocks, const Split& s) {
+  std::size_t total = 0;
+  for (const auto& v : blocks) total += static_cast<std::size_t>(v.block->dims().ni) * v.block->dims().nj * v.block->dims().nk;
+  const auto P = static_cast<std::size_t>(std::max(s.parts, 1)), q = static_cast<std::size_t>(s.part);
+  const std::size_t begin = total * q / P, end = total * (q + 1) / P;
+  PartRuns r;
+  std::size_t first = 0;
+  for (const auto& v : blocks) {
+    const grid::Dims n = v.block->dims();
+    const std::size_t count = static_cast<std::size_t>(n.ni) * n.nj * n.nk;
+    r.lo.push_back(std::clamp(begin, first, first + count) - first);
+    r.hi.push_back(std::clamp(end, first, first + count) - first);
+    first += count;
   }
-  // Rules 1 and 2.
-  for (int b = 0; b < nb; ++b) {
+  return r;
+}
+
+/// Calls f(i, j, k, p) for the real points of block b in the part's run (i fastest).
+template <class F>
+void for_each_point_of_run(const grid::Block& B, const PartRuns& r, std::size_t b, F&& f) {
+  const grid::Dims n = B.dims();
+  for (std::size_t m = r.lo[b]; m < r.hi[b]; ++m) {
+    const int i = static_cast<int>(m % n.ni), j = static_cast<int>(m / n.ni % n.nj),
+              k = static_cast<int>(m / (static_cast<std::size_t>(n.ni) * n.nj));
+    f(i, j, k, B.index(i, j, k));
+  }
+}
+
+/// Bytes in and out: trivially copyable values appended and read back in order.
+class Bytes {
+ public:
+  std::vector<char> data;
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const char* c = reinterpret_cast<const char*>(&v);
+    data.insert(data.end(), c, c + sizeof(T));
+  }
+  void put(const std::string& s) {
+    put(s.size());
+    data.insert(data.end(), s.begin(), s.end());
+  }
+  template <class T>
+  T get() {
+    T v;
+    std::memcpy(&v, data.data() + m_at, sizeof(T));
+    m_at += sizeof(T);
+    return v;
+  }
+  std::string get_string() {
+    const auto n = get<std::size_t>();
+    std::string s(data.data() + m_at, n);
+    m_at += n;
+    return s;
+  }
+
+ private:
+  std::size_t m_at = 0;
+};
+
+/// Every part's bytes, concatenated in part order (the part's own when not split).
+Bytes gathered(const Split& s, Bytes mine) {
+  if (s.parts <= 1) return mine;
+  Bytes all;
+  all.data = s.gather(mine.data);
+  return all;
+}
+
+/// One flag array per block, every point of it filled in from the parts: each part computed its run
+/// with `value`, the gathered runs come in block and point order.
+template <class T, class V>
+void share_flags(const std::vector<BlockView>& blocks, const Split& s, const PartRuns& runs,
+                 std::vector<std::vector<T>>& flags, V&& value) {
+  if (s.parts <= 1) return;  // one part computed every point
+  Bytes mine;
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    for_each_point_of_run(*blocks[b].block, runs, b, [&](int, int, int, std::size_t p) { mine.put(value(b, p)); });
+  Bytes all = gathered(s, std::move(mine));
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    for_each_point(*blocks[b].block, [&](int, int, int, std::size_t p) { flags[b][p] = all.get<T>(); });
+}
+
+/// What the rules compute per point, for every block.
+struct Work {
+  std::vector<std::vector<char>> solid, forced, covered, at_wall, near_wall;
+  std::vector<std::vector<short>> owner;  ///< the block whose solid holds a solid point
+  std::vector<std::optional<Solid>> solids;
+  std::vector<CellFinder> finders;
+  std::vector<std::vector<std::vector<Candidate>>> cand;  ///< the part's points only
+};
+
+/// Rule 2's receiver layers and rule 3's wall layers (every point, cheap), the solids and finders.
+void prepare(const std::vector<BlockView>& blocks, const Options& o, Work& w, Connectivity& out) {
+  const std::size_t nb = blocks.size();
+  for (auto* f : {&w.solid, &w.forced, &w.covered, &w.at_wall, &w.near_wall}) f->resize(nb);
+  w.owner.resize(nb), w.solids.resize(nb), w.cand.resize(nb);
+  w.finders.reserve(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (encloses_solid(blocks[b])) w.solids[b].emplace(*blocks[b].block);
+    w.finders.emplace_back(blocks[b]);
     const grid::Block& B = *blocks[b].block;
     const grid::Dims n = B.dims();
-    solid[b].assign(B.size(), 0);
-    at_wall[b].assign(B.size(), 0);
-    owner[b].assign(B.size(), -1);
-    forced[b].assign(B.size(), 0);
-    near_wall[b].assign(B.size(), 0);
-    covered[b].assign(B.size(), 0);
+    for (auto* f : {&w.solid, &w.forced, &w.covered, &w.at_wall, &w.near_wall}) (*f)[b].assign(B.size(), 0);
+    w.owner[b].assign(B.size(), -1);
+    w.cand[b].resize(B.size());
     out.iblank[b].assign(B.size(), kField);
     const int ext[3] = {n.ni, n.nj, n.nk};
-    for (int k = 0; k < n.nk; ++k)
-      for (int j = 0; j < n.nj; ++j)
-        for (int i = 0; i < n.ni; ++i) {
-          const std::size_t p = B.index(i, j, k);
-          const int idx[3] = {i, j, k};
-          for (int f = 0; f < 6; ++f) {
-            const int d = f / 2, dist = f % 2 == 0 ? idx[d] : ext[d] - 1 - idx[d];
-            if (blocks[b].faces[f] == Face::kOverset && dist < o.layers) forced[b][p] = 1;
-            if (blocks[b].faces[f] == Face::kWall && dist < o.wall_layers) near_wall[b][p] = 1;
-          }
-          const Vec3 x = B.point(i, j, k);
-          for (int D = 0; D < nb; ++D)
-            if (D != b && solids[D] && solids[D]->inside(x))
-              solid[b][p] = 1, owner[b][p] = static_cast<short>(D);
-        }
+    for_each_point(B, [&](int i, int j, int k, std::size_t p) {
+      const int idx[3] = {i, j, k};
+      for (int f = 0; f < 6; ++f) {
+        const int d = f / 2, dist = f % 2 == 0 ? idx[d] : ext[d] - 1 - idx[d];
+        if (blocks[b].faces[f] == Face::kOverset && dist < o.layers) w.forced[b][p] = 1;
+        if (blocks[b].faces[f] == Face::kWall && dist < o.wall_layers) w.near_wall[b][p] = 1;
+      }
+    });
   }
-  // Candidate donors of every point (rule 3's cells and rule 5's choice).
-  std::vector<std::vector<std::vector<Candidate>>> cand(nb);
+}
+
+/// Whether x lies in a cell of the solid's own O-grid clear of its wall: a regular cell (not one across
+/// the axis, which may cut the solid's closed ends) off the first layer (whose bilinear wall face the
+/// triangulated surface only approximates). Such a point is in the fluid.
+bool in_fluid_cell(const CellFinder& f, const Vec3& x) {
+  const auto d = f.find(x);
+  if (!d) return false;
+  const bool regular = d->nodes[2][1] == d->nodes[0][1] + 1 && d->nodes[2][0] == d->nodes[0][0];
+  return regular && d->nodes[0][2] >= 1;
+}
+
+/// Rule 1 on the part's points, then shared. A point in a cell of the solid's own grid is in its fluid:
+/// only the others near the solid need the winding number.
+void mark_solids(const std::vector<BlockView>& blocks, const Split& s, const PartRuns& runs, Work& w) {
+  const int nb = static_cast<int>(blocks.size());
+  for (int b = 0; b < nb; ++b) {
+    const grid::Block& B = *blocks[b].block;
+    for_each_point_of_run(B, runs, static_cast<std::size_t>(b), [&](int i, int j, int k, std::size_t p) {
+      const Vec3 x = B.point(i, j, k);
+      for (int D = 0; D < nb; ++D)
+        if (D != b && w.solids[D] && w.solids[D]->in_box(x) && !in_fluid_cell(w.finders[D], x) &&
+            w.solids[D]->inside(x))
+          w.owner[b][p] = static_cast<short>(D);
+    });
+  }
+  share_flags(blocks, s, runs, w.owner, [&](std::size_t b, std::size_t p) { return w.owner[b][p]; });
+  for (int b = 0; b < nb; ++b)
+    for (std::size_t p = 0; p < w.owner[b].size(); ++p) w.solid[b][p] = w.owner[b][p] >= 0 ? 1 : 0;
+}
+
+/// The candidate donors of the part's points (rule 3's cells and rule 5's choice); the covered flags shared.
+void find_candidates(const std::vector<BlockView>& blocks, const Split& s, const PartRuns& runs, Work& w) {
+  const int nb = static_cast<int>(blocks.size());
   auto corner_flags = [&](const Donor& d, const std::vector<char>& flags) {
     const grid::Block& B = *blocks[d.block].block;
     for (const auto& q : d.nodes)
@@ -299,44 +415,44 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
   };
   for (int b = 0; b < nb; ++b) {
     const grid::Block& B = *blocks[b].block;
-    const grid::Dims n = B.dims();
-    cand[b].resize(B.size());
-    for (int k = 0; k < n.nk; ++k)
-      for (int j = 0; j < n.nj; ++j)
-        for (int i = 0; i < n.ni; ++i) {
-          const std::size_t p = B.index(i, j, k);
-          if (solid[b][p]) continue;
-          const Vec3 x = B.point(i, j, k);
-          for (int D = 0; D < nb; ++D) {
-            if (D == b || !finders[D].in_box(x)) continue;
-            const auto found = finders[D].find(x);
-            if (!found) continue;
-            Candidate c;
-            c.donor = *found;
-            c.donor.block = D;
-            const grid::Block& DB = *blocks[D].block;
-            double vol = 0.0;
-            for (const auto& q : c.donor.nodes) vol += DB.volume(q[0], q[1], q[2]);
-            c.donor.volume = vol / 8.0;
-            c.interior = !corner_flags(c.donor, solid[D]) && !corner_flags(c.donor, forced[D]);
-            const bool finer = c.donor.volume < B.volume(i, j, k) || corner_flags(c.donor, near_wall[D]);
-            if (c.interior && finer && !forced[b][p] && !near_wall[b][p]) covered[b][p] = 1;
-            cand[b][p].push_back(c);
-          }
-        }
+    for_each_point_of_run(B, runs, static_cast<std::size_t>(b), [&](int i, int j, int k, std::size_t p) {
+      if (w.solid[b][p]) return;
+      const Vec3 x = B.point(i, j, k);
+      for (int D = 0; D < nb; ++D) {
+        if (D == b || !w.finders[D].in_box(x)) continue;
+        const auto found = w.finders[D].find(x);
+        if (!found) continue;
+        Candidate c;
+        c.donor = *found;
+        c.donor.block = D;
+        const grid::Block& DB = *blocks[D].block;
+        double vol = 0.0;
+        for (const auto& q : c.donor.nodes) vol += DB.volume(q[0], q[1], q[2]);
+        c.donor.volume = vol / 8.0;
+        c.interior = !corner_flags(c.donor, w.solid[D]) && !corner_flags(c.donor, w.forced[D]);
+        const bool finer = c.donor.volume < B.volume(i, j, k) || corner_flags(c.donor, w.near_wall[D]);
+        if (c.interior && finer && !w.forced[b][p] && !w.near_wall[b][p]) w.covered[b][p] = 1;
+        w.cand[b][p].push_back(c);
+      }
+    });
   }
-  // Rule 4.
-  for (int b = 0; b < nb; ++b) {
+  share_flags(blocks, s, runs, w.covered, [&](std::size_t b, std::size_t p) { return w.covered[b][p]; });
+}
+
+/// Rules 4 and 6 on every point (cheap: the flags are known everywhere).
+void mark_fringes(const std::vector<BlockView>& blocks, Work& w, Connectivity& out) {
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
     const grid::Block& B = *blocks[b].block;
     auto& ib = out.iblank[b];
+    const auto &solid = w.solid[b], &forced = w.forced[b], &covered = w.covered[b];
     for_each_point(B, [&](int i, int j, int k, std::size_t p) {
-      if (solid[b][p]) {
+      if (solid[p]) {
         ib[p] = kHole;
-      } else if (forced[b][p]) {
+      } else if (forced[p]) {
         ib[p] = kFringe;
-      } else if (covered[b][p]) {
+      } else if (covered[p]) {
         const bool reached = neighbour(blocks[b], i, j, k, [&](std::size_t q) {
-                               return !solid[b][q] && !forced[b][q] && !covered[b][q];
+                               return !solid[q] && !forced[q] && !covered[q];
                              }).has_value();
         ib[p] = reached ? kFringe : kHole;
       }
@@ -345,132 +461,221 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
   // Rule 6: a solid point a solved stencil reaches (where a component's solid cuts another component
   // grid's solved region, e.g. a wing root in the body) takes the state of the nearest wall node of the
   // solid: the no-slip velocity and the wall pressure.
-  for (int b = 0; b < nb; ++b) {
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
     const grid::Block& B = *blocks[b].block;
     auto& ib = out.iblank[b];
     for_each_point(B, [&](int i, int j, int k, std::size_t p) {
-      if (solid[b][p] && neighbour(blocks[b], i, j, k, [&](std::size_t q) { return ib[q] == kField; }))
-        at_wall[b][p] = 1;
+      if (w.solid[b][p] && neighbour(blocks[b], i, j, k, [&](std::size_t q) { return ib[q] == kField; }))
+        w.at_wall[b][p] = 1;
     });
     for (std::size_t p = 0; p < B.size(); ++p)
-      if (at_wall[b][p]) ib[p] = kFringe;
+      if (w.at_wall[b][p]) ib[p] = kFringe;
   }
-  auto nearest_wall_node = [&](int D, const Vec3& x) {
-    const grid::Block& DB = *blocks[D].block;
-    const grid::Dims n = DB.dims();
-    Donor d;
-    d.block = D;
-    double best = 1e300;
-    for (int j = 0; j < n.nj; ++j)
-      for (int i = 0; i + 1 < n.ni; ++i) {
-        const double r = (DB.point(i, j, 0) - x).squaredNorm();
-        if (r < best) best = r, d.nodes.fill({i, j, 0});
-      }
-    d.weights.fill(0.0);
-    d.weights[0] = 1.0;
-    return d;
-  };
-  // Rule 5: among the cells without a hole corner, those with only field corners, then the finest.
-  // With no such cell, the cell with the most weight on its other corners, the hole corners' weights
-  // given to those (a partial donor, lower order: counted).
-  Candidate partial;  // the last partial donor made (used at once by the caller)
-  auto choose = [&](int b, std::size_t p) -> const Candidate* {
-    const Candidate* best = nullptr;
-    int best_rank = 3;
-    double best_share = 0.0;
-    for (const auto& c : cand[b][p]) {
-      const grid::Block& DB = *blocks[c.donor.block].block;
-      const auto& dib = out.iblank[c.donor.block];
-      bool hole = false, all_field = true;
-      double share = 0.0;
-      for (int m = 0; m < 8; ++m) {
-        const auto& q = c.donor.nodes[m];
-        const auto v = dib[DB.index(q[0], q[1], q[2])];
-        hole = hole || v == kHole;
-        all_field = all_field && v == kField;
-        if (v != kHole) share += c.donor.weights[m];
-      }
-      const int rank = hole ? 2 : (all_field ? 0 : 1);
-      const bool better = rank < best_rank || (rank == best_rank && (rank == 2 ? share > best_share
-                                                                               : c.donor.volume < best->donor.volume));
-      if (rank == 2 && share < 0.25) continue;  // mostly holes: not a donor
-      if (!best || better) {
-        best = &c;
-        best_rank = rank;
-        best_share = share;
-      }
+}
+
+Donor nearest_wall_node(const std::vector<BlockView>& blocks, int D, const Vec3& x) {
+  const grid::Block& DB = *blocks[D].block;
+  const grid::Dims n = DB.dims();
+  Donor d;
+  d.block = D;
+  double best = 1e300;
+  for (int j = 0; j < n.nj; ++j)
+    for (int i = 0; i + 1 < n.ni; ++i) {
+      const double r = (DB.point(i, j, 0) - x).squaredNorm();
+      if (r < best) best = r, d.nodes.fill({i, j, 0});
     }
-    if (best && best_rank == 2) {
-      Candidate c = *best;
-      const grid::Block& DB = *blocks[c.donor.block].block;
-      for (int m = 0; m < 8; ++m) {
-        const auto& q = c.donor.nodes[m];
-        c.donor.weights[m] = out.iblank[c.donor.block][DB.index(q[0], q[1], q[2])] == kHole ? 0.0 : c.donor.weights[m] / best_share;
-      }
-      partial = c;
-      return &partial;
+  d.weights.fill(0.0);
+  d.weights[0] = 1.0;
+  return d;
+}
+
+/// Rule 5: among the cells without a hole corner, those with only field corners, then the finest.
+/// With no such cell, the cell with the most weight on its other corners, the hole corners' weights
+/// given to those (a partial donor).
+std::optional<Donor> choose(const std::vector<BlockView>& blocks, const Connectivity& out,
+                            const std::vector<Candidate>& cands, bool& partial) {
+  const Candidate* best = nullptr;
+  int best_rank = 3;
+  double best_share = 0.0;
+  for (const auto& c : cands) {
+    const grid::Block& DB = *blocks[c.donor.block].block;
+    const auto& dib = out.iblank[c.donor.block];
+    bool hole = false, all_field = true;
+    double share = 0.0;
+    for (int m = 0; m < 8; ++m) {
+      const auto& q = c.donor.nodes[m];
+      const auto v = dib[DB.index(q[0], q[1], q[2])];
+      hole = hole || v == kHole;
+      all_field = all_field && v == kField;
+      if (v != kHole) share += c.donor.weights[m];
     }
-    return best;
-  };
-  // Rule 5 for every receiver, and the checks.
-  out.first.assign(static_cast<std::size_t>(nb) + 1, 0);
-  for (int b = 0; b < nb; ++b) {
+    const int rank = hole ? 2 : (all_field ? 0 : 1);
+    const bool better = rank < best_rank || (rank == best_rank && (rank == 2 ? share > best_share
+                                                                             : c.donor.volume < best->donor.volume));
+    if (rank == 2 && share < 0.25) continue;  // mostly holes: not a donor
+    if (!best || better) {
+      best = &c;
+      best_rank = rank;
+      best_share = share;
+    }
+  }
+  partial = best && best_rank == 2;
+  if (!best) return std::nullopt;
+  Donor d = best->donor;
+  if (partial) {
+    const grid::Block& DB = *blocks[d.block].block;
+    for (int m = 0; m < 8; ++m) {
+      const auto& q = d.nodes[m];
+      d.weights[m] = out.iblank[d.block][DB.index(q[0], q[1], q[2])] == kHole ? 0.0 : d.weights[m] / best_share;
+    }
+  }
+  return d;
+}
+
+/// A quick test of whether a point's stencil may reach a hole: away from the faces (where no index
+/// wraps) the stencil's points by their linear offsets; next to a face, always maybe.
+class HoleInReach {
+ public:
+  explicit HoleInReach(const grid::Block& B) : m_n(B.dims()) {
+    for (const auto& s : stencil())
+      m_off.push_back(static_cast<std::ptrdiff_t>(B.index(2 + s[0], 2 + s[1], 2 + s[2])) -
+                      static_cast<std::ptrdiff_t>(B.index(2, 2, 2)));
+  }
+  bool maybe(const std::vector<std::int8_t>& ib, int i, int j, int k, std::size_t p) const {
+    if (i < 2 || j < 2 || k < 2 || i >= m_n.ni - 2 || j >= m_n.nj - 2 || k >= m_n.nk - 2) return true;
+    bool hole = false;
+    for (const auto o : m_off) hole |= ib[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + o)] == kHole;
+    return hole;
+  }
+
+ private:
+  grid::Dims m_n;
+  std::vector<std::ptrdiff_t> m_off;
+};
+
+/// What rule 5 and the checks make of the part's points, in point order.
+struct PartResult {
+  std::vector<Receiver> receivers, revived;
+  std::vector<Problem> problems;
+  std::vector<Counts> counts;
+  long long stale = 0;
+};
+
+PartResult connect_part(const std::vector<BlockView>& blocks, const Options& o, const PartRuns& runs, const Work& w,
+                        const Connectivity& out) {
+  PartResult r;
+  r.counts.resize(blocks.size());
+  for (int b = 0; b < static_cast<int>(blocks.size()); ++b) {
     const grid::Block& B = *blocks[b].block;
-    const grid::Dims n = B.dims();
-    auto& ib = out.iblank[b];
-    for (int k = 0; k < n.nk; ++k)
-      for (int j = 0; j < n.nj; ++j)
-        for (int i = 0; i < n.ni; ++i) {
-          const std::size_t p = B.index(i, j, k);
-          const bool revived = o.previous && o.previous->iblank[b][p] == kHole && ib[p] != kHole;
-          if (revived) {
-            // From the finest cell without a hole corner; a point that left a solid without one, from
-            // the solid's nearest wall node.
-            if (const Candidate* c = choose(b, p)) {
-              out.revived.push_back({b, {i, j, k}, c->donor});
-            } else if (const int D = o.previous->solid_owner[b][p]; D >= 0) {
-              out.revived.push_back({b, {i, j, k}, nearest_wall_node(D, B.point(i, j, k))});
-            } else {
-              ++out.stale;
-            }
-          }
-          if (ib[p] == kField) {
-            ++out.counts[b].field;
-            if (const auto q = neighbour(blocks[b], i, j, k, [&](std::size_t r) { return ib[r] == kHole; })) {
-              out.problems.push_back(
-                  {b,
-                   {i, j, k},
-                   fmt::format("the stencil of this solved point reaches the hole point ({}, {}, {})",
-                               (*q)[0] + 1, (*q)[1] + 1, (*q)[2] + 1)});
-            }
-            continue;
-          }
-          if (ib[p] == kHole) {
-            ++out.counts[b].hole;
-            continue;
-          }
-          ++out.counts[b].fringe;
-          if (at_wall[b][p]) {
-            ++out.counts[b].wall;
-            out.receivers.push_back({b, {i, j, k}, nearest_wall_node(owner[b][p], B.point(i, j, k))});
-            continue;
-          }
-          const Candidate* best = choose(b, p);
-          if (!best) {
-            out.problems.push_back(
-                {b,
-                 {i, j, k},
-                 cand[b][p].empty()
-                     ? "this receiver lies in no cell of another block"
-                     : "every cell of another block that holds this receiver has a hole corner"});
-            continue;
-          }
-          if (best == &partial) ++out.counts[b].partial;
-          out.receivers.push_back({b, {i, j, k}, best->donor});
+    const auto& ib = out.iblank[b];
+    Counts& n = r.counts[b];
+    const HoleInReach reaches(B);
+    for_each_point_of_run(B, runs, static_cast<std::size_t>(b), [&](int i, int j, int k, std::size_t p) {
+      bool partial = false;
+      if (o.previous && o.previous->iblank[b][p] == kHole && ib[p] != kHole) {
+        // Revived: from the finest cell without a hole corner; a point that left a solid without one,
+        // from the solid's nearest wall node.
+        if (const auto d = choose(blocks, out, w.cand[b][p], partial)) {
+          r.revived.push_back({b, {i, j, k}, *d});
+        } else if (const int D = o.previous->solid_owner[b][p]; D >= 0) {
+          r.revived.push_back({b, {i, j, k}, nearest_wall_node(blocks, D, B.point(i, j, k))});
+        } else {
+          ++r.stale;
         }
-    out.first[static_cast<std::size_t>(b) + 1] = out.receivers.size();
+      }
+      if (ib[p] == kField) {
+        ++n.field;
+        if (!reaches.maybe(ib, i, j, k, p)) return;
+        if (const auto q = neighbour(blocks[b], i, j, k, [&](std::size_t s) { return ib[s] == kHole; }))
+          r.problems.push_back({b,
+                                {i, j, k},
+                                fmt::format("the stencil of this solved point reaches the hole point ({}, {}, {})",
+                                            (*q)[0] + 1, (*q)[1] + 1, (*q)[2] + 1)});
+        return;
+      }
+      if (ib[p] == kHole) {
+        ++n.hole;
+        return;
+      }
+      ++n.fringe;
+      if (w.at_wall[b][p]) {
+        ++n.wall;
+        r.receivers.push_back({b, {i, j, k}, nearest_wall_node(blocks, w.owner[b][p], B.point(i, j, k))});
+        return;
+      }
+      const auto d = choose(blocks, out, w.cand[b][p], partial);
+      if (!d) {
+        r.problems.push_back({b,
+                              {i, j, k},
+                              w.cand[b][p].empty()
+                                  ? "this receiver lies in no cell of another block"
+                                  : "every cell of another block that holds this receiver has a hole corner"});
+        return;
+      }
+      if (partial) ++n.partial;
+      r.receivers.push_back({b, {i, j, k}, *d});
+    });
   }
-  out.solid_owner = std::move(owner);
+  return r;
+}
+
+void put(Bytes& out, const PartResult& r) {
+  out.put(r.receivers.size());
+  for (const auto& x : r.receivers) out.put(x);
+  out.put(r.revived.size());
+  for (const auto& x : r.revived) out.put(x);
+  out.put(r.problems.size());
+  for (const auto& x : r.problems) {
+    out.put(x.block), out.put(x.point);
+    out.put(x.what);
+  }
+  for (const auto& c : r.counts) out.put(c);
+  out.put(r.stale);
+}
+
+/// Appends a part's results (in part order, so the lists keep the order of the points).
+void take(Bytes& in, std::size_t nb, Connectivity& out) {
+  for (auto n = in.get<std::size_t>(); n > 0; --n) out.receivers.push_back(in.get<Receiver>());
+  for (auto n = in.get<std::size_t>(); n > 0; --n) out.revived.push_back(in.get<Receiver>());
+  for (auto n = in.get<std::size_t>(); n > 0; --n) {
+    Problem p;
+    p.block = in.get<int>();
+    p.point = in.get<std::array<int, 3>>();
+    p.what = in.get_string();
+    out.problems.push_back(std::move(p));
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto c = in.get<Counts>();
+    Counts& t = out.counts[b];
+    t.field += c.field, t.fringe += c.fringe, t.hole += c.hole, t.wall += c.wall, t.partial += c.partial;
+  }
+  out.stale += in.get<long long>();
+}
+
+}  // namespace
+
+Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
+  const std::size_t nb = blocks.size();
+  if (o.split.parts > 1 && !o.split.gather)
+    throw std::invalid_argument("overset::connect: a split over several parts needs a gather");
+  Connectivity out;
+  out.iblank.resize(nb);
+  out.counts.resize(nb);
+  Work w;
+  const PartRuns runs = part_runs(blocks, o.split);
+  prepare(blocks, o, w, out);
+  mark_solids(blocks, o.split, runs, w);
+  find_candidates(blocks, o.split, runs, w);
+  mark_fringes(blocks, w, out);
+  Bytes mine;
+  put(mine, connect_part(blocks, o, runs, w, out));
+  const int parts = std::max(o.split.parts, 1);
+  Bytes all = gathered(o.split, std::move(mine));
+  for (int q = 0; q < parts; ++q) take(all, nb, out);
+  out.first.assign(nb + 1, 0);
+  for (const auto& r : out.receivers) ++out.first[static_cast<std::size_t>(r.block) + 1];
+  for (std::size_t b = 0; b < nb; ++b) out.first[b + 1] += out.first[b];
+  out.solid_owner = std::move(w.owner);
   return out;
 }
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
+#include <stdexcept>
 
 namespace freeflight::parallel {
 namespace {
@@ -66,6 +68,26 @@ int ranks_on_this_node() {
   MPI_Comm_size(node, &n);
   MPI_Comm_free(&node);
   return n;
+}
+
+std::vector<char> all_gather(const std::vector<char>& mine) {
+  if (!mpi_active() || world_size() == 1) return mine;
+  const int n = world_size();
+  const long long size = static_cast<long long>(mine.size());
+  std::vector<long long> sizes(static_cast<std::size_t>(n));
+  MPI_Allgather(&size, 1, MPI_LONG_LONG, sizes.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD);
+  std::vector<int> counts(static_cast<std::size_t>(n)), offsets(static_cast<std::size_t>(n));
+  long long total = 0;
+  for (int r = 0; r < n; ++r) {
+    if (total + sizes[r] > std::numeric_limits<int>::max())
+      throw std::runtime_error("parallel::all_gather: more than 2 GiB gathered at once");
+    offsets[r] = static_cast<int>(total), counts[r] = static_cast<int>(sizes[r]);
+    total += sizes[r];
+  }
+  std::vector<char> all(static_cast<std::size_t>(total));
+  MPI_Allgatherv(mine.data(), counts[world_rank()], MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR,
+                 MPI_COMM_WORLD);
+  return all;
 }
 
 void barrier() {

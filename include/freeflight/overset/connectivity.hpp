@@ -25,6 +25,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -97,11 +98,22 @@ struct Connectivity {
   std::vector<std::vector<short>> solid_owner;
 };
 
+/// connect()'s per-point searches split over several callers (MPI ranks), each of which calls connect()
+/// with the same blocks: each computes the points of its part (all blocks' real points in block, k, j,
+/// i order, cut into `parts` runs of equal length) and `gather` makes the parts' bytes known to all
+/// (every caller's, concatenated in part order; a collective call). Each point's result is computed by
+/// the same rule whoever computes it, so the connectivity is the same bits for any number of parts.
+struct Split {
+  int part = 0, parts = 1;
+  std::function<std::vector<char>(const std::vector<char>&)> gather;  ///< needed when parts > 1
+};
+
 /// Settings of connect().
 struct Options {
   int layers = 2;       ///< receiver layers at overset faces and around holes (the stencil's reach)
   int wall_layers = 3;  ///< planes next to a wall face where that block has priority (rule 3)
   const struct Connectivity* previous = nullptr;  ///< the last connectivity (for the revived points)
+  Split split;                                    ///< the part of the searches this caller computes
 };
 
 /// The closed wall surface of an O-grid block (kmin wall, i periodic, both j faces on the axis),
@@ -113,6 +125,8 @@ class Solid {
   /// Generalised winding number of the surface about x (1 inside, 0 outside).
   double winding(const Vec3& x) const;
   bool inside(const Vec3& x) const;
+  /// Whether x is in the surface's bounding box (outside it, x is outside the solid).
+  bool in_box(const Vec3& x) const;
 
  private:
   std::vector<std::array<Vec3, 3>> m_tri;

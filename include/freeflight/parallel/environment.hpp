@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace freeflight::parallel {
 
@@ -28,6 +29,8 @@ int max_over_ranks(int value);
 /// The number of ranks on this rank's node (those that share its memory); 1 before MPI is initialised.
 int ranks_on_this_node();
 
+/// Every rank's bytes, concatenated in rank order, on every rank (`mine` alone on one rank).
+std::vector<char> all_gather(const std::vector<char>& mine);
 /// Waits for every rank.
 void barrier();
 

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <barrier>
+#include <thread>
 #include <cmath>
 
 #include "freeflight/grid/generators.hpp"
@@ -57,6 +59,21 @@ double receiver_error(const std::vector<overset::BlockView>& v, const overset::C
   }
   return worst;
 }
+
+/// A sphere grid in a box and a fine patch over part of the sphere's wall region.
+struct SphereAndPatch {
+  grid::Block bg = cartesian("background", 41, -2.0, 2.0);
+  grid::Block sphere = [] {
+    grid::Block b = grid::make_sphere("sphere", {25, 17, 9}, 2, 0.5, 1.2, 0.02);
+    b.compute_metrics();
+    return b;
+  }();
+  grid::Block patch = cartesian("patch", 21, 0.15, 0.55);
+  std::vector<overset::BlockView> views() const {
+    const std::array<Face, 6> sf{Face::kOther, Face::kOther, Face::kAxis, Face::kAxis, Face::kWall, Face::kOverset};
+    return {{&bg, all(Face::kOther)}, {&sphere, sf}, {&patch, all(Face::kOverset)}};
+  }
+};
 
 }  // namespace
 
@@ -192,12 +209,9 @@ TEST(Overset, NextToAWallTheBlockWithTheWallTakesOver) {
   // rule the patch, being finer, would cover the sphere's near-wall points and read the wall through
   // rule 6. The first three planes off the sphere's wall stay the sphere's, and patch points in cells
   // touching them become receivers or holes.
-  const grid::Block bg = cartesian("background", 41, -2.0, 2.0);
-  grid::Block sphere = grid::make_sphere("sphere", {25, 17, 9}, 2, 0.5, 1.2, 0.02);
-  sphere.compute_metrics();
-  grid::Block patch = cartesian("patch", 21, 0.15, 0.55);
-  std::array<Face, 6> sf{Face::kOther, Face::kOther, Face::kAxis, Face::kAxis, Face::kWall, Face::kOverset};
-  std::vector<overset::BlockView> v{{&bg, all(Face::kOther)}, {&sphere, sf}, {&patch, all(Face::kOverset)}};
+  const SphereAndPatch g;
+  const grid::Block &sphere = g.sphere, &patch = g.patch;
+  std::vector<overset::BlockView> v = g.views();
   const auto c = overset::connect(v);
   ASSERT_TRUE(c.problems.empty()) << c.problems.front().what;
   const auto n = sphere.dims();
@@ -219,4 +233,87 @@ TEST(Overset, NextToAWallTheBlockWithTheWallTakesOver) {
         EXPECT_NE(c.iblank[2][patch.index(i, j, k)], overset::kField) << i << " " << j << " " << k;
       }
   EXPECT_GT(checked, 10);
+}
+
+namespace {
+
+/// connect() split into `parts` run side by side on threads, the gather a barrier over shared buffers
+/// (what MPI_Allgatherv does across ranks); part 0's result.
+overset::Connectivity connect_in_parts(const std::vector<overset::BlockView>& v, int parts,
+                                       const overset::Connectivity* previous) {
+  std::vector<std::vector<char>> slots(static_cast<std::size_t>(parts));
+  std::barrier sync(parts);
+  std::vector<overset::Connectivity> results(static_cast<std::size_t>(parts));
+  std::vector<std::thread> threads;
+  for (int q = 0; q < parts; ++q)
+    threads.emplace_back([&, q] {
+      overset::Options o;
+      o.previous = previous;
+      o.split.part = q, o.split.parts = parts;
+      o.split.gather = [&, q](const std::vector<char>& mine) {
+        slots[static_cast<std::size_t>(q)] = mine;
+        sync.arrive_and_wait();
+        std::vector<char> all;
+        for (const auto& s : slots) all.insert(all.end(), s.begin(), s.end());
+        sync.arrive_and_wait();  // every part has read the slots before the next gather writes them
+        return all;
+      };
+      results[static_cast<std::size_t>(q)] = overset::connect(v, o);
+    });
+  for (auto& t : threads) t.join();
+  for (int q = 1; q < parts; ++q) {
+    EXPECT_EQ(results[static_cast<std::size_t>(q)].iblank, results[0].iblank) << "part " << q;
+    EXPECT_EQ(results[static_cast<std::size_t>(q)].receivers.size(), results[0].receivers.size()) << "part " << q;
+  }
+  return results[0];
+}
+
+void expect_same_receivers(const std::vector<overset::Receiver>& a, const std::vector<overset::Receiver>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t r = 0; r < a.size(); ++r) {
+    ASSERT_EQ(a[r].block, b[r].block) << r;
+    ASSERT_EQ(a[r].point, b[r].point) << r;
+    ASSERT_EQ(a[r].donor.block, b[r].donor.block) << r;
+    ASSERT_EQ(a[r].donor.nodes, b[r].donor.nodes) << r;
+    ASSERT_EQ(a[r].donor.weights, b[r].donor.weights) << r;  // bit for bit
+    ASSERT_EQ(a[r].donor.volume, b[r].donor.volume) << r;
+  }
+}
+
+}  // namespace
+
+TEST(Overset, SplitOverPartsTheSearchesGiveTheSameConnectivity) {
+  // Three blocks (a sphere in a box, a patch over the sphere's wall region), and the sphere moved so
+  // that points leave its solid (revived points): connect() in 1, 2, 3 and 5 parts, the same bits.
+  const SphereAndPatch g;
+  const grid::Block& sphere = g.sphere;
+  std::vector<overset::BlockView> v = g.views();
+  const auto before = overset::connect(v);
+  grid::Block moved = sphere;
+  for (std::size_t p = 0; p < moved.size(); ++p) moved.x()[p] += 0.13;
+  moved.compute_metrics();
+  v[1].block = &moved;
+  overset::Options o;
+  o.previous = &before;
+  const auto whole = overset::connect(v, o);
+  ASSERT_TRUE(whole.problems.empty()) << whole.problems.front().what;
+  ASSERT_FALSE(whole.revived.empty());
+  for (int parts : {2, 3, 5}) {
+    SCOPED_TRACE(parts);
+    const auto split = connect_in_parts(v, parts, &before);
+    EXPECT_EQ(split.iblank, whole.iblank);
+    EXPECT_EQ(split.solid_owner, whole.solid_owner);
+    EXPECT_EQ(split.first, whole.first);
+    expect_same_receivers(split.receivers, whole.receivers);
+    expect_same_receivers(split.revived, whole.revived);
+    EXPECT_EQ(split.stale, whole.stale);
+    ASSERT_EQ(split.counts.size(), whole.counts.size());
+    for (std::size_t b = 0; b < whole.counts.size(); ++b) {
+      EXPECT_EQ(split.counts[b].field, whole.counts[b].field);
+      EXPECT_EQ(split.counts[b].fringe, whole.counts[b].fringe);
+      EXPECT_EQ(split.counts[b].hole, whole.counts[b].hole);
+      EXPECT_EQ(split.counts[b].wall, whole.counts[b].wall);
+      EXPECT_EQ(split.counts[b].partial, whole.counts[b].partial);
+    }
+  }
 }
