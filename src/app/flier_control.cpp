@@ -184,4 +184,48 @@ bool FlierController::read(const io::SnapshotReader& r) {
   return true;
 }
 
+ControlLoop::ControlLoop(const config::CaseConfig& c, const config::Derived& d, std::int64_t per_cycle,
+                         Reschedule reschedule)
+    : m_c(c), m_ctl(c, d), m_controlled(c), m_per_cycle(per_cycle), m_reschedule(std::move(reschedule)) {}
+
+void ControlLoop::apply(const std::vector<config::ScheduleEntry>& rows) {
+  m_controlled.kinematics->schedule = rows;
+  m_reschedule(m_controlled);
+}
+
+void ControlLoop::restore(const io::SnapshotReader& r) {
+  const std::int64_t first = (m_c.control->from_cycle - 1) * m_per_cycle;
+  if (m_ctl.read(r)) {
+    apply(m_ctl.schedule());
+  } else if (r.info().step == first) {
+    m_start = true;  // decided in open(), where control.csv is ready
+  } else if (r.info().step > first) {
+    throw core::InputError(fmt::format(
+        "the snapshot of step {} was written without the controller, which sets cycles from {} on: restart from "
+        "one written before cycle {} ends, or without control",
+        r.info().step, m_c.control->from_cycle, m_c.control->from_cycle - 1));
+  }
+}
+
+std::string ControlLoop::units() {
+  return "freeflight control: at the step ending each cycle, the parameters set for the next cycle [deg] from its "
+         "means: u, w [m/s] (body x', z'), q [rad/s] (about y'), pitch error [deg], CM x, z "
+         "errors [c_m] from the release point; limited = 1 when a rate limit or bound held it";
+}
+
+void ControlLoop::open(io::CsvWriter* csv, const dynamics::RigidState& s) {
+  m_csv = csv;
+  if (!m_start) return;
+  apply(m_ctl.start(m_c.control->from_cycle - 1, s));
+  if (m_csv) m_csv->row(m_ctl.last_row());
+  m_start = false;
+}
+
+void ControlLoop::cycle_end(std::int64_t cycle, const dynamics::RigidState& s) {
+  if (const auto rows = m_ctl.cycle_end(cycle, s)) {
+    apply(*rows);
+    if (m_csv) m_csv->row(m_ctl.last_row());
+  }
+}
+
 }  // namespace freeflight::app

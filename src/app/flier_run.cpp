@@ -14,6 +14,7 @@
 #include <filesystem>
 
 #include "freeflight/app/body_series.hpp"
+#include "freeflight/app/flier_control.hpp"
 #include "freeflight/app/flier_coupling.hpp"
 #include "freeflight/app/flow_system.hpp"
 #include "freeflight/app/remesh.hpp"
@@ -40,6 +41,10 @@ class FlierRun final : public RunKind {
         m_remesh(remesh_enabled(c), m_flow) {
     for (const auto& b : c.grid->blocks) m_attached.push_back(config::attachment(b));
     m_state = make_initial_state(c, m_body);
+    if (c.control && c.control->mode == "lqr")
+      m_ctl = std::make_unique<ControlLoop>(c, d, clock().per_cycle, [this](const config::CaseConfig& with) {
+        m_pose = make_flier_pose(with, m_d);  // the wings follow the new schedule (rows before it unchanged)
+      });
   }
 
   Clock clock() const override { return body_clock(m_c, m_d, true); }
@@ -61,6 +66,7 @@ class FlierRun final : public RunKind {
   }
   std::int64_t restore(const io::SnapshotReader& r) override {
     read_body_state(r, state());
+    if (m_ctl) m_ctl->restore(r);  // the schedule before the blocks are placed
     if (m_remesh.read(r)) {
       m_remesh.place(m_flow);
     } else {
@@ -75,6 +81,10 @@ class FlierRun final : public RunKind {
   void open(TimeSeries& series) override {
     m_csv = series.open("timeseries.csv", timeseries_columns(), timeseries_units());
     m_fluid_series.open(series);
+    if (m_ctl) m_ctl->open(series.open("control.csv", FlierController::columns(), ControlLoop::units()), m_state);
+  }
+  void on_cycle_end(std::int64_t cycle, double) override {
+    if (m_ctl) m_ctl->cycle_end(cycle, m_state);
   }
 
   /// The paper's step: rigid body -> kinematics and placement -> connectivity -> flow -> forces.
@@ -101,6 +111,7 @@ class FlierRun final : public RunKind {
     m_wrench_before = m_wrench;
     m_walls = m_flow.wall_forces(m_state.x_G / m_units.length);  // once per step, on every rank
     m_wrench = flier_wrench(m_walls, m_state, m_units);
+    if (m_ctl) m_ctl->measure(m_state);
     return true;
   }
   void rows(std::int64_t n, double t) override {
@@ -116,6 +127,7 @@ class FlierRun final : public RunKind {
   std::vector<io::XdmfBlock> write_state(io::SnapshotWriter& w) override {
     auto xdmf = app::write_state(w, state());
     m_remesh.write(w);
+    if (m_ctl) m_ctl->write(w);
     return xdmf;
   }
   SnapshotLabel label(std::int64_t, double t) const override {
@@ -165,7 +177,7 @@ class FlierRun final : public RunKind {
   FlowSystem m_flow;
   const dynamics::RigidBody m_body;
   const dynamics::WrenchMode m_mode;
-  const kinematics::FlierPose m_pose;
+  kinematics::FlierPose m_pose;  ///< rebuilt when the controller sets a new schedule
   const kinematics::FlierPose::Global m_start;  ///< the parts' frames where the grid placed the blocks
   std::vector<config::Attachment> m_attached;
   PhaseLog m_phases;
@@ -177,6 +189,7 @@ class FlierRun final : public RunKind {
   CapWatch m_cap{m_flow.params()};
   io::CsvWriter* m_csv = nullptr;
   FluidBodySeries m_fluid_series;
+  std::unique_ptr<ControlLoop> m_ctl;
 };
 
 }  // namespace

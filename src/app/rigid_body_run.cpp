@@ -35,10 +35,10 @@ class RigidBodyRun final : public RunKind {
       m_wrench = {core::Vec3(F[0], F[1], F[2]), core::Vec3(N[0], N[1], N[2])};
     }
     if (config::aerodynamics(*c.dynamics) == config::Aerodynamics::kQuasiSteady) m_qs.emplace(c, d, m_body);
-    if (c.control && c.control->mode == "lqr") {
-      m_ctl = std::make_unique<FlierController>(c, d);
-      m_controlled = c;
-    }
+    if (c.control && c.control->mode == "lqr")
+      m_ctl = std::make_unique<ControlLoop>(c, d, clock().per_cycle, [this](const config::CaseConfig& with) {
+        m_qs.emplace(with, m_d, m_body);  // the model's wing kinematics follow the new schedule
+      });
     m_state = make_initial_state(c, m_body);
   }
 
@@ -59,41 +59,15 @@ class RigidBodyRun final : public RunKind {
     // The wrench comes from the case (none, constant) or, for the quasi-steady model, from the snapshot:
     // the model's body acceleration reads the last wrench, so a restart continues bit for bit.
     read_body_state(r, RunState{nullptr, &m_state, m_qs ? &m_wrench : nullptr, nullptr});
-    if (m_ctl) {
-      const std::int64_t per = clock().per_cycle, first = (m_c.control->from_cycle - 1) * per;
-      if (m_ctl->read(r)) {
-        reschedule(m_ctl->schedule());
-      } else if (r.info().step == first) {
-        m_start_control = true;  // decided in open(), where control.csv is ready
-      } else if (r.info().step > first) {
-        throw core::InputError(fmt::format(
-            "the snapshot of step {} was written without the controller, which sets cycles from {} on: restart from "
-            "one written before cycle {} ends, or without control",
-            r.info().step, m_c.control->from_cycle, m_c.control->from_cycle - 1));
-      }
-    }
+    if (m_ctl) m_ctl->restore(r);
     return r.info().step;
   }
   void open(TimeSeries& series) override {
     m_csv = series.open("timeseries.csv", timeseries_columns(), timeseries_units());
-    if (m_ctl) {
-      m_control_csv = series.open("control.csv", FlierController::columns(),
-                                  "freeflight control: at the step ending each cycle, the parameters set for the next cycle [deg] from its "
-                                  "means: u, w [m/s] (body x', z'), q [rad/s] (about y'), pitch error [deg], CM x, z "
-                                  "errors [c_m] from the release point; limited = 1 when a rate limit or bound held it");
-      if (m_start_control) {
-        reschedule(m_ctl->start(m_c.control->from_cycle - 1, m_state));
-        if (m_control_csv) m_control_csv->row(m_ctl->last_row());
-        m_start_control = false;
-      }
-    }
+    if (m_ctl) m_ctl->open(series.open("control.csv", FlierController::columns(), ControlLoop::units()), m_state);
   }
   void on_cycle_end(std::int64_t cycle, double) override {
-    if (!m_ctl) return;
-    if (const auto rows = m_ctl->cycle_end(cycle, m_state)) {
-      reschedule(*rows);
-      if (m_control_csv) m_control_csv->row(m_ctl->last_row());
-    }
+    if (m_ctl) m_ctl->cycle_end(cycle, m_state);
   }
   bool advance(std::int64_t n, double t, Timers& timers) override {
     const bool free = !m_flier || config::phase_mode(m_phases.at(clock().time(n - 1))) == config::PhaseMode::kFree;
@@ -152,16 +126,7 @@ class RigidBodyRun final : public RunKind {
   PhaseLog m_phases;
   dynamics::Wrench m_wrench;  // `none`: zero aerodynamic force and torque
   std::optional<QuasiSteadyWrench> m_qs;
-  std::unique_ptr<FlierController> m_ctl;
-  config::CaseConfig m_controlled;  ///< the case with the schedule the controller set
-  io::CsvWriter* m_control_csv = nullptr;
-  bool m_start_control = false;
-
-  /// The model's wing kinematics follow the controller's schedule from now on.
-  void reschedule(const std::vector<config::ScheduleEntry>& rows) {
-    m_controlled.kinematics->schedule = rows;
-    m_qs.emplace(m_controlled, m_d, m_body);
-  }
+  std::unique_ptr<ControlLoop> m_ctl;
   dynamics::RigidState m_state;
   io::CsvWriter* m_csv = nullptr;
 };

@@ -232,9 +232,9 @@ void check_dynamics(const CaseConfig& c, Diagnostics& d) {
   }
   if (c.control && c.control->mode != "none") {
     if (c.case_.type != "flier") d.error("control.mode", "a controller needs a flier case");
-    else if (dy.aerodynamics != "quasi_steady")
-      d.error("control.mode", "the controller runs with dynamics.aerodynamics: quasi_steady in this version (in the CFD "
-                              "it is not built yet)");
+    else if (dy.aerodynamics != "quasi_steady" && dy.aerodynamics != "cfd")
+      d.error("control.mode", "the controller sets the wings of the quasi-steady model or of the CFD: set "
+                              "dynamics.aerodynamics to quasi_steady or cfd");
     if (!c.control->trim.empty() && c.control->trim.size() != 3)
       d.error("control.trim", "give all three of [amplitude, mean_positional, aspa], or none");
   }

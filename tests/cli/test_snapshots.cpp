@@ -636,6 +636,44 @@ TEST(Snapshots, AFullDiskStopsTheRunWithExit4AtOneAndTwoRanks) {
   }
 }
 
+TEST(Snapshots, TheControllerSetsTheWingsOfTheFlierInTheFluidAndRestartsBitwise) {
+  // control.mode: lqr with the CFD (issue 18 item 6's machinery; a software test on the coarse fly at 8
+  // steps per cycle, not a physical one): tethered for a cycle, then free with the controller from cycle
+  // 2. Its decisions reach the wings: the forces equal the uncontrolled run's until the first decided
+  // cycle starts and differ after. Stopped at step 16 and restarted from that snapshot, and on two ranks,
+  // the run writes the same bytes (the schedule and the integrators are in the snapshot).
+  const std::string grid =
+      " -q --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,30,21]'"
+      " --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]'"
+      " --set output.snapshots.every_steps=8 --set output.snapshots.keep=10"
+      " --set 'phases=[{name: tethered, mode: tethered, until_cycle: 1}, {name: free, mode: free, until_cycle: 4}]'";
+  const std::string c = case_file("drosophila/case1.yaml") + grid + " --set control.from_cycle=2";
+  const fs::path full = tmp("cfd_control"), split = tmp("cfd_control_split"), two = tmp("cfd_control_2"),
+                 open_loop = tmp("cfd_open_loop");
+  std::string log;
+  ASSERT_EQ(run(bin() + " " + c + " --set control.mode=lqr --output " + full.string(), log), 0) << log;
+  ASSERT_EQ(run(bin() + " " + c + " --output " + open_loop.string(), log), 0) << log;
+  const auto decisions = steps_of(full / "control.csv");
+  ASSERT_EQ(decisions, (std::vector<long>{8, 16, 24, 32}));
+  const auto on = freeflight::test::read_csv_rows(full / "timeseries.csv");
+  const auto off = freeflight::test::read_csv_rows(open_loop / "timeseries.csv");
+  ASSERT_EQ(on.size(), 33u);
+  ASSERT_EQ(off.size(), 33u);
+  for (std::size_t n = 0; n <= 8; ++n) EXPECT_EQ(on[n][21], off[n][21]) << "step " << n;  // F_z
+  double apart = 0.0;
+  for (std::size_t n = 10; n <= 32; ++n) apart = std::max(apart, std::abs(on[n][21] - off[n][21]) / std::abs(off[n][21]));
+  EXPECT_GT(apart, 1e-3);
+  ASSERT_EQ(run(bin() + " " + c + " --set control.mode=lqr --set time.steps=16 --output " + split.string(), log), 0) << log;
+  ASSERT_EQ(run(bin() + " " + c + " --set control.mode=lqr --output " + split.string() + " --restart " + snap(split, 16), log), 0)
+      << log;
+  ASSERT_EQ(run(mpi(2) + " " + c + " --set control.mode=lqr --output " + two.string(), log), 0) << log;
+  for (const fs::path& other : {split, two}) {
+    EXPECT_EQ(slurp(full / "control.csv"), slurp(other / "control.csv")) << other;
+    EXPECT_EQ(slurp(full / "timeseries.csv"), slurp(other / "timeseries.csv")) << other;
+    EXPECT_EQ(slurp(full / "forces.csv"), slurp(other / "forces.csv")) << other;
+  }
+}
+
 TEST(Snapshots, TheHoverControllerHoldsTheModelFor50CyclesAndRestartsBitwise) {
   // control.mode: lqr on the quasi-steady model (issue 18 items 4-5): tethered at the model's trim for 5
   // cycles, then 50 free cycles with the controller from cycle 6: the CM stays within 0.25 c_m of the

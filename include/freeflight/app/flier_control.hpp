@@ -3,6 +3,7 @@
 // the cycle means it measures, the schedule rows it sets, and what a snapshot must keep of it.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@
 #include "freeflight/control/cycle_controller.hpp"
 #include "freeflight/dynamics/rigid_body.hpp"
 #include "freeflight/io/snapshot.hpp"
+#include "freeflight/io/timeseries.hpp"
 
 namespace freeflight::app {
 
@@ -50,6 +52,35 @@ class FlierController {
   std::vector<double> m_queue;  ///< decisions waiting out control.extra_delay_cycles, 3 values each
 
   std::vector<config::ScheduleEntry> decide(std::int64_t k, const control::Vector& x);
+};
+
+/// The controller as a run kind drives it (the rigid-body run on the quasi-steady model, the flier in
+/// the fluid): OUTPUT/control.csv, the snapshot's part, the rules of a restart, and each new schedule
+/// handed to the run, which rebuilds its wing kinematics from the case with that schedule.
+class ControlLoop {
+ public:
+  using Reschedule = std::function<void(const config::CaseConfig& with_schedule)>;
+  ControlLoop(const config::CaseConfig& c, const config::Derived& d, std::int64_t per_cycle, Reschedule reschedule);
+  /// From a snapshot: the controller's state if it has one; a snapshot of the step ending cycle
+  /// from_cycle - 1 without it starts the controller afresh in open(); a later one is refused.
+  void restore(const io::SnapshotReader& r);
+  /// control.csv (nullptr off rank 0 is fine) and, after a restore at the release, the first decision.
+  void open(io::CsvWriter* csv, const dynamics::RigidState& s);
+  static std::string units();
+  void measure(const dynamics::RigidState& s) { m_ctl.measure(s); }
+  void cycle_end(std::int64_t cycle, const dynamics::RigidState& s);
+  void write(io::SnapshotWriter& w) const { m_ctl.write(w); }
+
+ private:
+  const config::CaseConfig& m_c;
+  FlierController m_ctl;
+  config::CaseConfig m_controlled;  ///< the case with the schedule the controller set
+  std::int64_t m_per_cycle;
+  Reschedule m_reschedule;
+  io::CsvWriter* m_csv = nullptr;
+  bool m_start = false;
+
+  void apply(const std::vector<config::ScheduleEntry>& rows);
 };
 
 }  // namespace freeflight::app
