@@ -13,6 +13,12 @@
   build/bin/freeflight cases/validation/sphere_re100.yaml --output output/sphere
   scripts/plot_validation.py sphere output/sphere                # C_D (Clift, Grace & Weber at the case's Re), L_s / D, separation angle
 
+  build/bin/freeflight cases/validation/sphere_re100.yaml --set fluid.reynolds=300 --set time.mode=unsteady \
+      --set time.dt=0.05 --set time.end=300 --output output/sphere300
+  scripts/plot_validation.py sphere_wake output/sphere300 [--from T] [--series FILE]
+      # mean C_D and lift after t = T (default: the record's second half), the side force's spectrum and
+      # Strouhal number (Johnson & Patel 1999 at Re = 300); --series writes C_D, C_y, C_z(t), <= 500 rows
+
   build/bin/freeflight cases/validation/settling_sphere.yaml --output output/settling
   scripts/plot_validation.py settling output/settling            # terminal velocity (ten Cate et al. 2002, E4), approach to the floor
 
@@ -262,6 +268,80 @@ def sphere(out, png):
     fig.tight_layout()
     fig.savefig(png, dpi=120)
 
+# Johnson & Patel (1999), J. Fluid Mech. 378, 19: the sphere's periodic wake at Re = 300 (hairpin shedding):
+# Strouhal number, mean drag and mean lift coefficients.
+JOHNSON_PATEL_300 = {"St": 0.137, "CD": 0.656, "CL": 0.069}
+
+
+def sphere_wake(out, png, start=None, series=None):
+    f = read_csv(os.path.join(out, "forces.csv"))
+    Re = reynolds_of(out)
+    q = 0.5 * np.pi / 4.0
+    t, cd, cy, cz = f["t"], f["Fx"] / q, f["Fy"] / q, f["Fz"] / q
+    if len(t) < 16 or not np.all(np.diff(t) > 0):
+        fail(f"{out}/forces.csv: sphere_wake needs an unsteady run's force history (rising t, 16 rows or more)")
+    t0 = 0.5 * (t[0] + t[-1]) if start is None else start
+    w = t >= t0
+    if w.sum() < 16:
+        fail(f"fewer than 16 rows after t = {t0:g}")
+    ref = JOHNSON_PATEL_300 if abs(Re - 300) < 1e-9 else None
+    cl = np.hypot(cy[w], cz[w])
+    def vs(v, k):
+        return f" (Johnson & Patel {ref[k]}: {100 * (v / ref[k] - 1):+.1f}%)" if ref else ""
+    print(f"sphere_wake: Re = {Re:g}, t = {t[w][0]:.4g} to {t[w][-1]:.4g} D/U: mean C_D {cd[w].mean():.4f}"
+          f"{vs(cd[w].mean(), 'CD')}, mean lift {cl.mean():.4f}{vs(cl.mean(), 'CL')}")
+    # The side force's fluctuation along its direction of largest variance, and its spectrum.
+    side = np.stack([cy[w] - cy[w].mean(), cz[w] - cz[w].mean()])
+    e = np.linalg.eigh(side @ side.T)[1][:, -1]
+    s = e @ side
+    s = s - np.polyval(np.polyfit(t[w], s, 1), t[w])  # a slow drift is not shedding
+    dt = np.median(np.diff(t[w]))
+    ti = np.arange(t[w][0], t[w][-1], dt)
+    si = np.interp(ti, t[w], s) * np.hanning(len(ti))
+    spec = np.abs(np.fft.rfft(si)) ** 2
+    freq = np.fft.rfftfreq(len(ti), dt)
+    rms = np.sqrt(np.mean(s ** 2))
+    k = 1 + int(np.argmax(spec[1:])) if len(spec) > 3 else 0
+    if rms < 1e-2 * max(cl.mean(), 1e-12) or k < 3:
+        print(f"sphere_wake: no shedding: the side force's fluctuation about its trend (RMS {rms:.2e}) is below 1% of "
+              f"its mean or has fewer than 3 periods in the window: a steady wake")
+    else:
+        if 1 <= k < len(spec) - 1:  # the peak between bins: a parabola through the log of three
+            a, b, c = np.log(spec[k - 1:k + 2] + 1e-300)
+            k = k + 0.5 * (a - c) / (a - 2 * b + c)
+        St = k * (freq[1] - freq[0])
+        print(f"sphere_wake: Strouhal number {St:.4f} (f D / U of the side force){vs(St, 'St')}, its RMS "
+              f"fluctuation {rms:.4f}, C_D's {np.std(cd[w]):.4f}")
+    if series:
+        step = max(1, int(np.ceil(len(t) / 500)))
+        with open(series, "w") as o:
+            o.write(f"# sphere at Re = {Re:g} from {out}/forces.csv, every {step} rows: t [D/U]; C_D, C_y, C_z "
+                    "(force / (rho U^2 pi D^2 / 8))\nt,CD,Cy,Cz\n")
+            for i in range(0, len(t), step):
+                o.write(f"{t[i]:.6g},{cd[i]:.6g},{cy[i]:.6g},{cz[i]:.6g}\n")
+        print(f"sphere_wake: wrote {series}")
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    ax[0].plot(t, cd, "-", label="C_D")
+    ax[0].plot(t, np.hypot(cy, cz), "-", label="|C_L| (side force)")
+    if ref:
+        ax[0].axhline(ref["CD"], color="C0", ls=":", label=f"mean C_D {ref['CD']} (Johnson & Patel)")
+        ax[0].axhline(ref["CL"], color="C1", ls=":", label=f"mean C_L {ref['CL']} (Johnson & Patel)")
+    ax[0].axvline(t0, color="k", lw=0.5)
+    ax[0].set_ylim(0, 1.6 * max(cd[w].mean(), ref["CD"] if ref else 0.0))  # not the impulsive start's peak
+    ax[0].set_xlabel("t [D/U]")
+    ax[0].legend(fontsize=8)
+    ax[1].semilogy(freq[1:], spec[1:] + 1e-300, "-")
+    if ref:
+        ax[1].axvline(ref["St"], color="k", ls=":", label=f"St {ref['St']} (Johnson & Patel)")
+        ax[1].legend(fontsize=8)
+    ax[1].set_xlim(0, min(1.0, freq[-1]))
+    ax[1].set_xlabel("f D / U")
+    ax[1].set_ylabel("side-force power (after t0)")
+    fig.suptitle(f"Sphere wake, Re = {Re:g}")
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+
+
 # ten Cate, Nieuwstad, Derksen & Van den Akker (2002), Phys. Fluids 14, 4012: experiment E4 (sphere D = 15 mm,
 # rho_s = 1120 kg/m^3, fluid 960 kg/m^3 and 0.058 Pa s, released with its bottom 120 mm above the floor of a
 # 100 x 100 x 160 mm box): the measured terminal velocity, m/s.
@@ -305,13 +385,18 @@ def settling(out, png):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("case", choices=["taylor_green", "taylor_green_line", "stokes", "sphere", "settling"])
+    p.add_argument("case", choices=["taylor_green", "taylor_green_line", "stokes", "sphere", "sphere_wake", "settling"])
     p.add_argument("output", help="the run's output folder")
     p.add_argument("--out", help="PNG file, or a folder for CASE.png (default OUTPUT/CASE.png)")
+    p.add_argument("--from", dest="start", type=float, help="sphere_wake: the means and spectrum from this t [D/U]")
+    p.add_argument("--series", help="sphere_wake: write the reduced force history (<= 500 rows) to this CSV")
     a = p.parse_args()
     png = figure_path("plot_validation.py", a.out, f"{a.case}.png", a.output)
-    {"taylor_green": taylor_green, "taylor_green_line": taylor_green_line, "stokes": stokes,
-     "sphere": sphere, "settling": settling}[a.case](a.output, png)
+    if a.case == "sphere_wake":
+        sphere_wake(a.output, png, a.start, a.series)
+    else:
+        {"taylor_green": taylor_green, "taylor_green_line": taylor_green_line, "stokes": stokes,
+         "sphere": sphere, "settling": settling}[a.case](a.output, png)
     print(f"plot_validation.py: wrote {png}")
 
 

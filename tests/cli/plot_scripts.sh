@@ -87,5 +87,32 @@ line=$($py "$src/scripts/plot_paper.py" --case1 "$src/docs/results/case1.csv" --
 echo "$line" | grep -q "x = -0.009 c_m, z = -1.607 c_m, pitch change -20.66 deg" || fail "plot_paper from case1.csv: $line"
 [ -f "$tmp/paper/paper_fig6.png" ] && [ -f "$tmp/paper/paper_fig7.png" ] || fail "plot_paper: no Figs. 6-7 from case1.csv"
 if $py "$src/scripts/plot_paper.py" --case1 "$src/README.md" --out "$tmp/paper/" 2>/dev/null; then fail "plot_paper: README as a series"; fi
+# plot_validation.py sphere_wake on a made-up shedding wake (C_L 0.069 + 0.015 sin(2 pi 0.137 t), C_D 0.656,
+# Re = 300, t to 200 D/U): the Strouhal number within 1% and the means within 0.5%; a steady wake says so.
+mkdir -p "$tmp/wake" "$tmp/steady"
+printf 'fluid:\n  reynolds: 300\n' | tee "$tmp/wake/case.resolved.yaml" > "$tmp/steady/case.resolved.yaml"
+$py - "$tmp/wake/forces.csv" "$tmp/steady/forces.csv" <<'PY'
+import math, sys
+q = 0.5 * math.pi / 4
+for path, amp in zip(sys.argv[1:], (0.015, 0.0)):
+    with open(path, "w") as f:
+        f.write("# made up\nstep,t,block,Fx,Fy,Fz,Fpx,Fpy,Fpz,Mx,My,Mz,area\n")
+        for i in range(4000):
+            t = 0.05 * i
+            cd = 0.656 + 0.002 * math.sin(2 * math.pi * 0.274 * t)
+            cl = 0.069 + amp * math.sin(2 * math.pi * 0.137 * t + 0.3)
+            f.write(f"{i},{t},1,{cd * q},{0.3 * cl * q},{0.954 * cl * q},0,0,0,0,0,0,3.14\n")
+PY
+wake=$($py "$src/scripts/plot_validation.py" sphere_wake "$tmp/wake" --series "$tmp/wake/series.csv")
+$py -c "
+import re, sys
+s = sys.argv[1]
+st = float(re.search(r'Strouhal number ([0-9.]+)', s).group(1)); cd = float(re.search(r'mean C_D ([0-9.]+)', s).group(1))
+cl = float(re.search(r'mean lift ([0-9.]+)', s).group(1))
+sys.exit(abs(st / 0.137 - 1) > 0.01 or abs(cd / 0.656 - 1) > 0.005 or abs(cl / 0.069 - 1) > 0.005)" "$wake" \
+  || fail "plot_validation sphere_wake: $wake"
+[ "$(grep -c . "$tmp/wake/series.csv")" -le 502 ] || fail "sphere_wake: --series longer than 500 rows"
+steady=$($py "$src/scripts/plot_validation.py" sphere_wake "$tmp/steady")
+grep -q "no shedding" <<<"$steady" || fail "sphere_wake: a steady wake: $steady"
 [ -z "$(ls -A "$tmp/cwd")" ] || fail "something was written into the current folder: $(ls "$tmp/cwd")"
 echo "plot_scripts.sh: all forms of --out as documented"
