@@ -9,7 +9,8 @@ velocity V_x, V_z and the pitch rate W_y' against t/T. Fig. 7 (paper_fig7.png): 
 walls at t/T = 5 and 10 from the snapshots (CFD runs; runs without a grid in their snapshots are
 skipped; --tethered gives the t/T = 5 snapshot when a case's folder has none). Prints, per case, x, z and the pitch change at t/T = 10 and the largest |y|, |roll|, |yaw|
 (the symmetry check), and writes the reduced series (every 4th step) as paper_case1.csv, paper_case2.csv.
-Either case may be left out.
+Either case may be left out. --controlled adds a third (the hover controller in the CFD, docs/control.md):
+its series as paper_controlled.csv and, from its control.csv, paper_control.png.
 """
 import argparse
 import glob
@@ -24,7 +25,7 @@ import numpy as np  # noqa: E402
 
 from figure_out import figure_folder  # noqa: E402
 
-COLOURS = {"Case 1": "tab:blue", "Case 2": "tab:red"}
+COLOURS = {"Case 1": "tab:blue", "Case 2": "tab:red", "Controlled": "tab:green"}
 
 
 def read_reduced(path, chord):
@@ -84,18 +85,48 @@ def snapshot_at(run, tt):
     return best if err < 1e-6 else None  # the snapshot at exactly that t/T
 
 
+def plot_control(csv, png):
+    """The parameters the controller set for each cycle, and the errors it measured at each cycle's end."""
+    try:
+        c = np.atleast_1d(np.genfromtxt(csv, delimiter=",", names=True, skip_header=1))
+    except (OSError, ValueError) as e:
+        sys.exit(f"plot_paper.py: cannot read {csv}: {str(e)[:300]}")
+    if c.dtype.names is None or "amplitude_deg" not in c.dtype.names:
+        sys.exit(f"plot_paper.py: {csv} is not a control.csv")
+    fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for key, label in (("amplitude_deg", "amplitude"), ("mean_positional_deg", "mean positional"), ("aspa_deg", "ASPA")):
+        ax[0].step(c["cycle"], c[key], where="post", label=label)
+    ax[0].set_ylabel("set for the cycle [deg]")
+    for key, label in (("theta_error_deg", "pitch error [deg]"), ("x_error_cm", "x error [c_m]"), ("z_error_cm", "z error [c_m]")):
+        ax[1].plot(c["cycle"] - 1, c[key], "o-", label=label)
+    ax[1].set_ylabel("measured over the cycle")
+    ax[1].set_xlabel("cycle")
+    for axis in ax:
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=8)
+    fig.suptitle("The hover controller's decisions (control.csv)")
+    fig.tight_layout()
+    fig.savefig(png, dpi=90)
+    print(f"plot_paper.py: wrote {png}")
+    for r in c:
+        print(f"control: cycle {int(r['cycle'])}: [{r['amplitude_deg']:.2f}, {r['mean_positional_deg']:.2f}, "
+              f"{r['aspa_deg']:.2f}] deg{' (limited)' if r['limited'] else ''}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--case1", help="Case 1 output folder (or its reduced series, e.g. docs/results/case1.csv)")
     ap.add_argument("--case2", help="Case 2 output folder (or its reduced series)")
+    ap.add_argument("--controlled", help="a run with control.mode: lqr from the same snapshot (folder or reduced series); "
+                    "from a folder with control.csv also paper_control.png, the parameters it set per cycle")
     ap.add_argument("--tethered", help="the tethered run's folder (its t/T = 5 snapshot, when a case has none)")
     ap.add_argument("--out", help="folder for the figures and reduced CSVs (default: beside the first run)")
     ap.add_argument("--mass", type=float, default=0.96e-6)
     ap.add_argument("--chord", type=float, default=0.80e-3)
     a = ap.parse_args()
-    runs = [(n, r) for n, r in (("Case 1", a.case1), ("Case 2", a.case2)) if r]
+    runs = [(n, r) for n, r in (("Case 1", a.case1), ("Case 2", a.case2), ("Controlled", a.controlled)) if r]
     if not runs:
-        sys.exit("plot_paper.py: give --case1 and/or --case2")
+        sys.exit("plot_paper.py: give --case1, --case2 and/or --controlled")
     out = figure_folder("plot_paper.py", a.out, runs[0][1])
     W, cm = a.mass * 9.80665, a.chord
     fig6, ax6 = plt.subplots(3, 2, figsize=(11, 9), sharex=True)
@@ -145,6 +176,8 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(out, name), dpi=90)
         print(f"plot_paper.py: wrote {os.path.join(out, name)}")
+    if a.controlled and os.path.isfile(os.path.join(a.controlled, "control.csv")):
+        plot_control(os.path.join(a.controlled, "control.csv"), os.path.join(out, "paper_control.png"))
     # Fig. 8: side views of the walls at t/T = 5 and 10.
     fig8, ax8 = plt.subplots(1, len(runs), figsize=(5.5 * len(runs), 5), squeeze=False)
     drawn = False
