@@ -88,8 +88,9 @@ FREEFLIGHT_HOT_LOOPS void BlockSolver::sweeps(const std::array<std::vector<doubl
   double* T[8];
   for (int c = 0; c < 8; ++c) T[c] = m_work_terms[c].data();
   auto dq_at = [&](std::size_t p) { return Q{dq[0][p], dq[1][p], dq[2][p], dq[3][p]}; };
-  // The terms of the neighbours across the row (j -+ 1) and the plane (k -+ 1), for the row at p.
-  auto cross_terms = [&](std::size_t p, double sign) {
+  // The terms of the neighbours across the row (j -+ 1) and the plane (k -+ 1), for the row at p (inlined:
+  // a lambda of its own would be compiled for the baseline only, outside the AVX2 clone).
+  auto cross_terms = [&](std::size_t p, double sign) __attribute__((always_inline)) {
     const std::ptrdiff_t oj = sign > 0 ? -sj : sj, ok = sign > 0 ? -sk : sk;
 #pragma GCC ivdep
     for (int i = 0; i < n.ni; ++i) {
