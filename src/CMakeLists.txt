@@ -47,7 +47,7 @@ freeflight_module(grid
   DEPS freeflight::core freeflight::kinematics)
 
 freeflight_module(flow
-  SOURCES flow/flux.cpp flow/solver.cpp flow/residual.cpp flow/lusgs.cpp flow/initial_fields.cpp flow/krylov.cpp
+  SOURCES flow/flux.cpp flow/solver.cpp flow/residual.cpp flow/lusgs.cpp flow/lines.cpp flow/initial_fields.cpp flow/krylov.cpp
   DEPS freeflight::core freeflight::grid)
 
 freeflight_module(overset

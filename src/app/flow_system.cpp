@@ -79,6 +79,7 @@ flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds) {
   p.mass_from_receiver_flux = config::mass_correction_rule(fc) == config::MassCorrectionRule::kReceiverFlux;
   p.lusgs_relaxation = fc.lusgs_relaxation;
   p.wall_block_subiterations = static_cast<int>(fc.wall_block_subiterations);
+  p.wall_normal_lines = fc.wall_normal_lines;
   switch (config::wall_pressure(fc)) {
     case config::WallPressure::kAcceleration: p.wall_pressure = flow::WallPressure::kAcceleration; break;
     case config::WallPressure::kZeroGradient: p.wall_pressure = flow::WallPressure::kZeroGradient; break;

@@ -76,4 +76,24 @@ inline double van_albada(double a, double b) {
   return a * b <= 0 ? 0.0 : r;
 }
 
+// The LU-SGS sweeps' neighbour terms (lusgs.cpp, lines.cpp).
+
+/// What a neighbour's term reads: its area vector and grid term of direction d, its velocity, its
+/// spectral and viscous radii.
+struct TermInputs {
+  const double *kx, *ky, *kz, *kt, *u, *v, *w, *rho, *visc;
+  double beta;
+};
+
+/// (A +- rho I) / 2 dq at neighbour p plus +- the viscous radius on the momentum components, with
+/// A dq = (beta k.du, k dp + U du + u (k.du)) formed directly.
+[[gnu::always_inline]] inline Q neighbour_term(const TermInputs& t, std::size_t p, double sign, const Q& dq) {
+  const double kx = t.kx[p], ky = t.ky[p], kz = t.kz[p], u = t.u[p], v = t.v[p], w = t.w[p];
+  const double kdu = kx * dq.u + ky * dq.v + kz * dq.w, U = kx * u + ky * v + kz * w + t.kt[p];
+  const double rs = sign * t.rho[p], rv = sign * t.visc[p];
+  return {0.5 * (t.beta * kdu + rs * dq.p), 0.5 * ((kx * dq.p + U * dq.u + u * kdu) + rs * dq.u) + rv * dq.u,
+          0.5 * ((ky * dq.p + U * dq.v + v * kdu) + rs * dq.v) + rv * dq.v,
+          0.5 * ((kz * dq.p + U * dq.w + w * kdu) + rs * dq.w) + rv * dq.w};
+}
+
 }  // namespace freeflight::flow::kernels

@@ -11,29 +11,9 @@
 #include "kernels.hpp"
 
 namespace freeflight::flow {
-namespace {
-
+using kernels::neighbour_term;
 using kernels::Q;
-
-/// What a neighbour's term reads: its area vector and grid term of direction d, its velocity, its
-/// spectral and viscous radii.
-struct TermInputs {
-  const double *kx, *ky, *kz, *kt, *u, *v, *w, *rho, *visc;
-  double beta;
-};
-
-/// (A +- rho I) / 2 dq at neighbour p plus +- the viscous radius on the momentum components, with
-/// A dq = (beta k.du, k dp + U du + u (k.du)) formed directly.
-[[gnu::always_inline]] inline Q neighbour_term(const TermInputs& t, std::size_t p, double sign, const Q& dq) {
-  const double kx = t.kx[p], ky = t.ky[p], kz = t.kz[p], u = t.u[p], v = t.v[p], w = t.w[p];
-  const double kdu = kx * dq.u + ky * dq.v + kz * dq.w, U = kx * u + ky * v + kz * w + t.kt[p];
-  const double rs = sign * t.rho[p], rv = sign * t.visc[p];
-  return {0.5 * (t.beta * kdu + rs * dq.p), 0.5 * ((kx * dq.p + U * dq.u + u * kdu) + rs * dq.u) + rv * dq.u,
-          0.5 * ((ky * dq.p + U * dq.v + v * kdu) + rs * dq.v) + rv * dq.v,
-          0.5 * ((kz * dq.p + U * dq.w + w * kdu) + rs * dq.w) + rv * dq.w};
-}
-
-}  // namespace
+using kernels::TermInputs;
 
 FREEFLIGHT_HOT_LOOPS void BlockSolver::prepare_preconditioner() {
   const double beta = m_p.beta, omega = m_p.lusgs_relaxation, cfl = m_p.cfl;
@@ -71,9 +51,14 @@ FREEFLIGHT_HOT_LOOPS void BlockSolver::prepare_preconditioner() {
     diag_u[p] = vol[p] > 0 ? du : 0.0;
   }
   for (std::size_t p = 0; p < N; ++p) m_work_solved[p] = solved(p) ? 1 : 0;
+  if (m_line_dir >= 0) factor_lines();
 }
 
 FREEFLIGHT_HOT_LOOPS void BlockSolver::sweeps(const std::array<std::vector<double>, 4>& rhs_in, double rhs_sign) {
+  if (m_line_dir >= 0) {
+    line_sweeps(rhs_in, rhs_sign);
+    return;
+  }
   const grid::Dims n = m_block.dims();
   const std::ptrdiff_t sj = m_block.ext_i(), sk = sj * m_block.ext_j();
   TermInputs t[3];

@@ -218,6 +218,9 @@ BlockSolver::BlockSolver(std::shared_ptr<grid::Block> block, const std::array<Fa
                                          m_block.name()));
     }
   }
+  if (m_p.wall_normal_lines)
+    for (int f = 0; f < 6 && m_line_dir < 0; ++f)
+      if (faces[f].type == BcType::kWall) m_line_dir = f / 2;
   auto fill = [this](std::vector<double>& a) { fill_ghost_band(a); };
   fill(m_vol);
   for (auto& dir : m_S)

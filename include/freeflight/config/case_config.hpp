@@ -93,6 +93,7 @@ struct FlowConfig {
   std::string mass_correction_rule = "residual";
   double lusgs_relaxation = 1.0;
   std::int64_t wall_block_subiterations = 1;
+  bool wall_normal_lines = false;
   std::int64_t tile_points = 100000;
   std::string subiterations = "lusgs";
   std::int64_t krylov_vectors = 20;
@@ -145,6 +146,12 @@ struct FlowConfig {
       "slowest, and it holds few points: the fly's 3 cost 30% more per sub-iteration and halve the force error at "
       "30 (docs/method.md, \"The fly's step\"). Converged results move by about 0.2% of |F| with it (the mass "
       "correction's uniform velocity is set by the iteration's path).");
+    v("wall_normal_lines", wall_normal_lines, "", Rule::any(),
+      "LU-SGS: in a block (or tile) with a wall face, each sweep solves the grid lines normal to that wall "
+      "implicitly (a 4x4 block-tridiagonal solve of the sweeps' own split Jacobians along the line) instead of "
+      "point by point; the other two directions are swept as before. Aimed at the thin first cells off a wall, "
+      "where the point sweeps converge slowest. Changes the rate, not the converged answer (docs/method.md, "
+      "\"The fly's step\").");
     v("tile_points", tile_points, "points", Rule::range(1000, 1000000000),
       "Overset grids: a fixed block without an axis face is solved in tiles of at most this many points (cut along "
       "its non-periodic directions; neighbouring tiles exchange their ghost layers once per sub-iteration). The "

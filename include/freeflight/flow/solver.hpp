@@ -62,6 +62,8 @@ struct FlowParams {
   /// Overset systems (app::FlowSystem): sub-iterations of each block with a wall face per sub-iteration
   /// of the system, the extra ones with the receivers held.
   int wall_block_subiterations = 1;
+  /// LU-SGS with the grid lines normal to the block's first wall face solved implicitly (lines.cpp).
+  bool wall_normal_lines = false;
   /// Newton-Krylov sub-iterations (app::FlowSystem): GMRES vectors per Newton step and its tolerance.
   bool newton_krylov = false;
   /// Overset blocks enclosed by Dirichlet velocities shed their mass excess through their receivers
@@ -251,6 +253,10 @@ class BlockSolver {
   void lusgs();
   /// The LU-SGS forward and backward sweeps of rhs_sign * rhs into m_dq (prepare_preconditioner first).
   void sweeps(const std::array<std::vector<double>, 4>& rhs, double rhs_sign);
+  /// flow.wall_normal_lines: the block-tridiagonal factors of the lines along m_line_dir (from
+  /// prepare_preconditioner) and the sweeps that solve those lines whole (lines.cpp).
+  void factor_lines();
+  void line_sweeps(const std::array<std::vector<double>, 4>& rhs, double rhs_sign);
   bool active(int i, int j, int k) const { return m_active[m_block.index(i, j, k)] != 0; }
 
   std::shared_ptr<grid::Block> m_shared;
@@ -286,6 +292,9 @@ class BlockSolver {
   std::array<std::vector<double>, 3> m_work_rho;
   std::vector<std::int8_t> m_work_solved;              ///< solved(p), as prepare_preconditioner found it
   std::array<std::vector<double>, 8> m_work_terms;     ///< a row's neighbour terms across rows and planes
+  int m_line_dir = -1;  ///< the direction of the implicit lines (the first wall face's), -1: point sweeps
+  /// Per point along the lines (4x4, column-major): the inverse pivot S^-1 of the block Thomas algorithm.
+  std::vector<std::array<double, 16>> m_line_sinv;
   std::vector<std::size_t> m_solved;                    ///< Newton-Krylov: the solved points (keep_base)
   std::array<std::vector<double>, 4> m_base, m_work_rhs;  ///< Newton-Krylov: the base state, a sweep's rhs
   std::size_t m_pressure_reference = static_cast<std::size_t>(-1);  ///< point where p = 0 in a closed domain

@@ -37,6 +37,35 @@ double max_deviation(const flow::BlockSolver& s, const State& q0) {
       for (int i = 0; i < n.ni; ++i) worst = std::max(worst, (s.q(i, j, k) - q0).cwiseAbs().maxCoeff());
   return worst;
 }
+
+/// A started flow from rest: `steps` steps of 0.1, each converged to 1e-10 (checked); the state at the
+/// real points and the sub-iterations taken.
+std::vector<State> converged_steps(const grid::Block& b, const std::array<flow::FaceBc, 6>& faces, flow::FlowParams p,
+                                   int steps, int& subiterations) {
+  p.nu = 0.05;
+  p.residual_drop = 1e-10;
+  p.divergence_tolerance = 1e-10;
+  flow::BlockSolver s(b, faces, p);
+  s.initialize(State(0.0, 0.0, 0.0, 0.0), 0.0);
+  subiterations = 0;
+  for (int n = 1; n <= steps; ++n) {
+    const flow::IterationStats st = s.step(0.1, 0.1 * n);
+    EXPECT_TRUE(st.converged) << "step " << n;
+    subiterations += st.iterations;
+  }
+  std::vector<State> q;
+  const grid::Dims d = b.dims();
+  for (int k = 0; k < d.nk; ++k)
+    for (int j = 0; j < d.nj; ++j)
+      for (int i = 0; i < d.ni; ++i) q.push_back(s.q(i, j, k));
+  return q;
+}
+
+double largest_difference(const std::vector<State>& a, const std::vector<State>& c) {
+  double diff = 0.0;
+  for (std::size_t m = 0; m < a.size(); ++m) diff = std::max(diff, (a[m] - c[m]).cwiseAbs().maxCoeff());
+  return diff;
+}
 }  // namespace
 
 TEST(Solver, FreeStreamAndRestArePreservedOnACurvilinearBlock) {
@@ -215,33 +244,60 @@ TEST(Solver, LusgsRelaxationChangesTheRateNotTheAnswer) {
   faces[4].type = faces[5].type = flow::BcType::kSlip;
   auto run = [&](double omega, int& subiterations) {
     flow::FlowParams p;
-    p.nu = 0.05;
     p.max_subiterations = 2000;
-    p.residual_drop = 1e-10;
-    p.divergence_tolerance = 1e-10;
     p.lusgs_relaxation = omega;
-    flow::BlockSolver s(b, faces, p);
-    s.initialize(State(0.0, 0.0, 0.0, 0.0), 0.0);
-    subiterations = 0;
-    for (int n = 1; n <= 4; ++n) {
-      const flow::IterationStats st = s.step(0.1, 0.1 * n);
-      EXPECT_TRUE(st.converged) << "omega " << omega << " step " << n;
-      subiterations += st.iterations;
-    }
-    std::vector<State> q;
-    for (int k = 0; k < b.dims().nk; ++k)
-      for (int j = 0; j < b.dims().nj; ++j)
-        for (int i = 0; i < b.dims().ni; ++i) q.push_back(s.q(i, j, k));
-    return q;
+    return converged_steps(b, faces, p, 4, subiterations);
   };
   int classical = 0, relaxed = 0;
-  const auto a = run(1.0, classical), c = run(0.75, relaxed);
-  double diff = 0.0;
-  for (std::size_t m = 0; m < a.size(); ++m) diff = std::max(diff, (a[m] - c[m]).cwiseAbs().maxCoeff());
+  const double diff = largest_difference(run(1.0, classical), run(0.75, relaxed));
   std::printf("LU-SGS relaxation 1 / 0.75: %d / %d sub-iterations over 4 steps, largest difference %.2e\n", classical,
               relaxed, diff);
   EXPECT_LT(diff, 1e-7);
   EXPECT_LT(relaxed, classical);
+}
+
+// flow.wall_normal_lines solves the sweeps' lines normal to the first wall face whole (4x4 block
+// tridiagonal): a preconditioner, so the steps converge to the same state, and in fewer sub-iterations
+// where the cells next to the walls are thin. A started channel flow between walls at kmin and kmax
+// whose first cells are 0.004 of its height (aspect ratio 20 there), and the curvilinear block with its
+// walls at j (the lines along j).
+TEST(Solver, WallNormalLinesChangeTheRateNotTheAnswer) {
+  grid::Block channel("channel", {13, 7, 25}, 2);
+  for (int k = -2; k < 27; ++k)
+    for (int j = -2; j < 9; ++j)
+      for (int i = -2; i < 15; ++i) {
+        const double s = double(k) / 24.0, z = 0.5 * (1.0 + std::tanh(3.0 * (2.0 * s - 1.0)) / std::tanh(3.0));
+        channel.set_point(i, j, k, {double(i) / 12.0, double(j) / 12.0, z});
+      }
+  channel.compute_metrics();
+  std::array<flow::FaceBc, 6> along_k;
+  along_k[0].type = flow::BcType::kInlet;
+  along_k[0].velocity = Vec3(1.0, 0.0, 0.0);
+  along_k[1].type = flow::BcType::kOutlet;
+  along_k[2].type = along_k[3].type = flow::BcType::kSlip;
+  along_k[4].type = along_k[5].type = flow::BcType::kWall;
+  std::array<flow::FaceBc, 6> along_j = along_k;
+  along_j[2].type = along_j[3].type = flow::BcType::kWall;
+  along_j[4].type = along_j[5].type = flow::BcType::kSlip;
+  auto run = [](const grid::Block& b, const std::array<flow::FaceBc, 6>& faces, bool lines, int& subiterations) {
+    flow::FlowParams p;
+    p.max_subiterations = 4000;
+    p.wall_normal_lines = lines;
+    return converged_steps(b, faces, p, 3, subiterations);
+  };
+  int points = 0, lines = 0;
+  const auto a = run(channel, along_k, false, points), c = run(channel, along_k, true, lines);
+  const double diff = largest_difference(a, c);
+  std::printf("stretched channel, point / line sweeps: %d / %d sub-iterations over 3 steps, largest difference %.2e\n",
+              points, lines, diff);
+  EXPECT_LT(diff, 1e-7);
+  EXPECT_LT(lines, points);
+  const grid::Block b = curvilinear(13);
+  int points_j = 0, lines_j = 0;
+  const double diff_j = largest_difference(run(b, along_j, false, points_j), run(b, along_j, true, lines_j));
+  std::printf("curvilinear block, walls at j, point / line sweeps: %d / %d sub-iterations, largest difference %.2e\n",
+              points_j, lines_j, diff_j);
+  EXPECT_LT(diff_j, 1e-7);
 }
 
 // The residual is a sum of face fluxes, each added to one point and subtracted from its neighbour: over
