@@ -36,7 +36,7 @@ grep -q "a cycle 2: Fz = " <<<"$means" || fail "compare_forces: no cycle means"
 [ -f "$tmp/qs/compare_forces.png" ] || fail "compare_forces: no PNG beside the first run"
 if $py "$src/scripts/compare_forces.py" "$tmp/qs" --cycle 9 2>/dev/null; then fail "compare_forces: a cycle with no rows"; fi
 # plot_validation.py sphere compares with the standard drag curve at the case's own Reynolds number.
-"$bin" "$src/cases/validation/sphere_re100.yaml" --output "$tmp/sphere200" --quiet --set fluid.reynolds=200 \
+"$bin" "$src/cases/validation/sphere_re100_coarse.yaml" --output "$tmp/sphere200" --quiet --set fluid.reynolds=200 \
   --set flow.steady_max_iterations=3 >/dev/null
 cd_line=$($py "$src/scripts/plot_validation.py" sphere "$tmp/sphere200")
 grep -q "Re = 200: C_D = .*(Clift, Grace & Weber 0.7756" <<<"$cd_line" || fail "plot_validation sphere: $cd_line"
@@ -65,9 +65,9 @@ grep -Eq "^revolving_wing alpha_deg=45 window=0.15-0.35 C_L=[0-9.]+ C_L_dickinso
 $py "$src/scripts/revolving_wing.py" "$tmp/rw" "$tmp/rw_qs" --out "$tmp/rwfig/" --csv "$tmp/rw/cl.csv" >/dev/null
 [ -f "$tmp/rwfig/revolving_wing.png" ] && [ -f "$tmp/rw/cl.csv" ] || fail "revolving_wing: --out folder or --csv"
 if $py "$src/scripts/revolving_wing.py" "$tmp/rw_qs" "$tmp/rw_qs" 2>/dev/null; then fail "revolving_wing: a model run as the CFD"; fi
-# control_volume.py on the shipped sphere, converged: the momentum theorem on a box round it gives its drag
-# within 10% (measured -7.6%, the overset interface making 0.026 of volume inside; docs/overset.md).
-"$bin" "$src/cases/validation/sphere_re100.yaml" --output "$tmp/sphere" --quiet >/dev/null
+# control_volume.py on the coarse sphere, converged: the momentum theorem on a box round it gives its drag
+# within 10% (measured +8.1%, the overset interface losing 0.030 of volume inside; docs/overset.md).
+"$bin" "$src/cases/validation/sphere_re100_coarse.yaml" --output "$tmp/sphere" --quiet >/dev/null
 cv=$($py "$src/scripts/control_volume.py" "$tmp"/sphere/snapshots/snapshot_*.h5 --box -2.5 -2.5 -2.5 2.5 2.5 2.5)
 $py - "$cv" "$tmp/sphere/forces.csv" <<'PY' || fail "control_volume: $cv"
 import re, sys

@@ -115,12 +115,12 @@ TEST(Overset, TaylorGreenWithATurningPatch) {
   EXPECT_NEAR(first_value(snap, "/blocks/patch/y"), 3.15 + (-1.15 * s - 1.15 * c), 1e-12);
 }
 
-// Steady flow past a sphere at Re = 100 (cases/validation/sphere_re100.yaml: O-grid 41 x 25 x 25 overset
-// on a 61 x 41 x 41 box, the coarse grid the suite can afford, about 2 minutes). Published: C_D = 1.09,
-// L_s / D = 0.87 (Johnson & Patel 1999, J. Fluid Mech. 378; method.md E.2, whose acceptance is 3% and
-// 0.05 for a converged grid). Measured on this grid: C_D = 1.1347 (+4.1%), L_s / D = 0.744 (-0.126),
-// side forces below 1e-5 of the drag. Limits for this grid, just above what it gives (its error is the
-// open question of the sphere issue): C_D within 5%, L_s / D within 0.15, side forces below 1e-3.
+// Steady flow past a sphere at Re = 100, the shipped case (cases/validation/sphere_re100.yaml: O-grid
+// 81 x 49 x 71 to 3 D overset on a 61 x 51 x 51 box 30 x 20 x 20 D, 440k points, about 3 minutes on one
+// core). Published: C_D = 1.09, L_s / D = 0.87 (Johnson & Patel 1999, J. Fluid Mech. 378). Issue 16's
+// targets, met on this grid: C_D within 1.5% (measured 1.1043, +1.3%), L_s / D within 0.03 (0.848); the
+// separation angle (127.5 deg, target 127 +- 3) is plot_validation.py's, checked in tests/cli. Side forces
+// below 1e-3 of the drag.
 TEST(Overset, SphereAtReynolds100) {
   const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / "sphere_re100";
   fs::remove_all(out);
@@ -143,7 +143,7 @@ TEST(Overset, SphereAtReynolds100) {
   }
   std::printf("sphere Re = 100: C_D = %.4f (published 1.09, %+.1f%%), pressure part %.4f, L_s/D = %.3f (published 0.87)\n",
               cd, 100 * (cd / 1.09 - 1), last[6] / (0.5 * std::numbers::pi / 4.0), ls);
-  EXPECT_NEAR(cd, 1.09, 0.05 * 1.09);
-  EXPECT_NEAR(ls, 0.87, 0.15);
+  EXPECT_NEAR(cd, 1.09, 0.015 * 1.09);
+  EXPECT_NEAR(ls, 0.87, 0.03);
   EXPECT_LT(std::hypot(last[4], last[5]), 1e-3 * last[3]);
 }
