@@ -7,6 +7,10 @@
 //   flow.step(t_n-1 -> t_n)
 //   wrench(t_n)  = wall forces + buoyancy rho V g (+z); torque about the CM (body axes), SI
 //
+// With solid.coupling_iterations > 1 the step is sub-iterated: state(t_n) from state(t_n-1) with the
+// wrench going from wrench(t_n-1) to a guess of wrench(t_n), the blocks placed, the flow stepped from the
+// same start, until the fluid's wrench(t_n) agrees with the guess (Aitken's relaxation of the guesses).
+//
 // The flow's units: length D (solid.diameter), speed u_ref, density rho (fluid.density). The solid's
 // blocks are built about the grid origin (its CM) and move rigidly with it; the other blocks stay put.
 #include <fmt/format.h>
@@ -30,6 +34,63 @@ namespace freeflight::app {
 namespace {
 
 using kinematics::FrameMotion;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+/// Aitken's relaxation of the sub-iterated coupling's fixed point guess -> drive(guess), on the force
+/// and the torque over the length (one scale for both); changes relative to `force_scale`.
+class Aitken {
+ public:
+  Aitken(double force_scale, double length) : m_scale(force_scale > 0 ? force_scale : 1.0), m_length(length) {}
+  /// Whether the fluid's drive `out` agrees with the guess it came from to `tolerance`.
+  bool converged(const dynamics::Wrench& guess, const dynamics::Wrench& out, double tolerance) {
+    m_change = difference(guess, out).norm() / m_scale;
+    return m_change < tolerance;
+  }
+  double change() const { return m_change; }
+  /// The next guess: guess + omega (out - guess), omega from the last two differences (0.5 at first).
+  dynamics::Wrench next(const dynamics::Wrench& guess, const dynamics::Wrench& out) {
+    const Vec6 r = difference(guess, out);
+    if (m_have) {
+      const Vec6 dr = r - m_r;
+      if (dr.squaredNorm() > 0) m_omega = std::clamp(-m_omega * m_r.dot(dr) / dr.squaredNorm(), -2.0, 2.0);
+    }
+    m_r = r, m_have = true;
+    dynamics::Wrench w = guess;
+    w.F_G += m_omega * r.head<3>();
+    w.N_B += m_omega * m_length * r.tail<3>();
+    return w;
+  }
+
+ private:
+  Vec6 difference(const dynamics::Wrench& guess, const dynamics::Wrench& out) const {
+    Vec6 r;
+    r << out.F_G - guess.F_G, (out.N_B - guess.N_B) / m_length;
+    return r;
+  }
+  double m_scale, m_length, m_omega = 0.5, m_change = 0.0;
+  Vec6 m_r = Vec6::Zero();
+  bool m_have = false;
+};
+
+/// The sub-iterated coupling's record: flow steps per step, and the steps that ended at the cap.
+struct CouplingRecord {
+  long long steps = 0, flow_steps = 0, capped = 0;
+  double worst = 0.0;  ///< the largest change left at a capped step
+  void record(int iterations, double change, bool converged) {
+    ++steps, flow_steps += iterations;
+    if (!converged) ++capped, worst = std::max(worst, change);
+  }
+  void report(double tolerance) const {
+    if (steps == 0) return;
+    core::logger().info("coupling: {} steps sub-iterated, {:.2f} flow steps each on average", steps,
+                        double(flow_steps) / double(steps));
+    if (capped > 0) {
+      core::logger().warn("coupling: {} steps ended at solid.coupling_iterations with the wrench still changing (by "
+                          "up to {:.3g} of the weight less buoyancy; tolerance {:.3g})",
+                          capped, worst, tolerance);
+    }
+  }
+};
 
 FlierUnits solid_units(const config::CaseConfig& c, const config::Derived& d) {
   const double D = c.solid->diameter;
@@ -67,7 +128,7 @@ class SolidRun final : public RunKind {
     const flow::State q0(m_fc.initial_pressure, m_fc.initial_velocity[0], m_fc.initial_velocity[1],
                          m_fc.initial_velocity[2]);
     m_flow.initialize([&](flow::BlockSolver& s) { s.initialize(q0, m_c.time.start / m_d.t_ref); });
-    update_wrench();
+    update_wrench(m_drive);
     m_drive_before = m_drive;
   }
   std::int64_t restore(const io::SnapshotReader& r) override {
@@ -81,28 +142,33 @@ class SolidRun final : public RunKind {
     m_fluid_series.open(series);
   }
 
-  /// The coupled step: rigid body -> placement and connectivity -> flow -> forces.
+  /// The coupled step: rigid body -> placement and connectivity -> flow -> forces. Explicit (the body
+  /// driven by the last two levels' wrenches), or sub-iterated: the step repeated from its start with the
+  /// body driven from the last level's wrench to a guess of the new one, until the fluid agrees.
   bool advance(std::int64_t n, double t, Timers& timers) override {
-    {
-      Timers::Scope scope(timers, "dynamics");
-      m_state = m_body.advance(m_state, m_d.dt_case, static_cast<int>(m_c.dynamics->substeps), m_drive_before, m_drive,
-                               m_mode);
-      if (!m_state.x_G.allFinite() || !m_state.v_G.allFinite() || !m_state.w_B.allFinite() || !m_state.e.allFinite()) {
-        throw core::DivergedError(fmt::format("the rigid-body state is not finite after step {} (t = {:.6g} s)", n, t));
+    if (m_c.solid->coupling_iterations <= 1) {
+      take_step(m_state, m_drive_before, m_drive, n, t, timers);
+      m_drive_before = m_drive;
+      update_wrench(m_drive);
+      return room_for_next_step(n, t);
+    }
+    m_flow.keep_step_start();
+    const dynamics::RigidState start = m_state;
+    const dynamics::Wrench last = m_drive;
+    Aitken relax(m_body.mass() * m_body.gravity_G().norm() - m_buoyancy.norm(), m_units.length);
+    dynamics::Wrench guess = last;
+    for (int k = 1;; ++k) {
+      take_step(start, last, guess, n, t, timers);
+      update_wrench(last);
+      const bool done = relax.converged(guess, m_drive, m_c.solid->coupling_tolerance);
+      if (done || k == m_c.solid->coupling_iterations) {
+        m_coupling.record(k, relax.change(), done);
+        break;
       }
+      guess = relax.next(guess, m_drive);
+      m_flow.back_to_step_start();
     }
-    {
-      Timers::Scope scope(timers, "overset");
-      place(fmt::format("at step {} (t = {:.6g} s)", n, t));
-    }
-    {
-      Timers::Scope scope(timers, "flow");
-      m_stats = m_flow.step(m_d.dt_flow, t / m_d.t_ref);
-      m_flow.check_finite(fmt::format("step {}", n));
-      m_cap.record(m_stats, fmt::format("step {} (t = {:.6g} s)", n, t));
-    }
-    m_drive_before = m_drive;
-    update_wrench();
+    m_drive_before = last;
     return room_for_next_step(n, t);
   }
   void rows(std::int64_t n, double t) override {
@@ -119,6 +185,7 @@ class SolidRun final : public RunKind {
   SnapshotLabel label(std::int64_t, double) const override { return {0.0, "free", m_flow.time_levels()}; }
   std::string finish(std::int64_t, double) override {
     m_cap.report();
+    m_coupling.report(m_c.solid->coupling_tolerance);
     for (const auto& l : m_flow.load_report()) core::logger().info("{}", l);
     const core::Vec3& x = m_state.x_G;
     const core::Vec3& v = m_state.v_G;
@@ -199,12 +266,36 @@ class SolidRun final : public RunKind {
       if (m_attached[b]) m_flow.block(b).move(p);
     m_flow.moved(when);
   }
-  /// The wrench of the last flow level: the walls' forces and torques about the CM, plus buoyancy.
-  void update_wrench() {
+  /// The wrench of the last flow level: the walls' forces and torques about the CM, plus buoyancy; the
+  /// drive from it with the virtual mass's part at the level before (`drive_last`).
+  void update_wrench(const dynamics::Wrench& drive_last) {
     m_walls = m_flow.wall_forces(m_state.x_G / m_units.length);
     m_wrench = flier_wrench(m_walls, m_state, m_units);
     m_wrench.F_G += m_buoyancy;
-    m_drive = effective(m_wrench, m_drive);
+    m_drive = effective(m_wrench, drive_last);
+  }
+  /// The body from `from` over one step with the drive from `w0` to `w1`, the blocks placed there and
+  /// connected, and the flow's step.
+  void take_step(const dynamics::RigidState& from, const dynamics::Wrench& w0, const dynamics::Wrench& w1,
+                 std::int64_t n, double t, Timers& timers) {
+    const std::string when = fmt::format("step {} (t = {:.6g} s)", n, t);
+    {
+      Timers::Scope scope(timers, "dynamics");
+      m_state = m_body.advance(from, m_d.dt_case, static_cast<int>(m_c.dynamics->substeps), w0, w1, m_mode);
+      if (!m_state.x_G.allFinite() || !m_state.v_G.allFinite() || !m_state.w_B.allFinite() || !m_state.e.allFinite()) {
+        throw core::DivergedError(fmt::format("the rigid-body state is not finite after {}", when));
+      }
+    }
+    {
+      Timers::Scope scope(timers, "overset");
+      place("at " + when);
+    }
+    {
+      Timers::Scope scope(timers, "flow");
+      m_stats = m_flow.step(m_d.dt_flow, t / m_d.t_ref);
+      m_flow.check_finite(when);
+      m_cap.record(m_stats, when);
+    }
   }
 
   const config::CaseConfig& m_c;
@@ -225,6 +316,7 @@ class SolidRun final : public RunKind {
   std::vector<forces::Wrench> m_walls;
   flow::IterationStats m_stats;
   CapWatch m_cap{m_flow.params()};
+  CouplingRecord m_coupling;
   io::CsvWriter* m_csv = nullptr;
   FluidBodySeries m_fluid_series;
 };

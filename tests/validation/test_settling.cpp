@@ -68,3 +68,40 @@ TEST(Solid, ASphereSettlesAtTenCatesTerminalVelocity) {
   ASSERT_EQ(resumed.size(), rows.size());
   for (std::size_t n = 101; n < rows.size(); ++n) EXPECT_EQ(resumed[n], rows[n]) << "row " << n;
 }
+
+// The coupling of a light solid (issue 16 item 6): at a density ratio of 1.3 the explicit coupling without
+// the virtual added mass is unstable (the settling velocity's step-to-step alternation grows, 1.030 a step
+// measured over 60 steps), and the sub-iterated coupling (solid.coupling_iterations) holds it (0.959 a step,
+// about 2 flow steps a step; docs/overset.md). 40 steps of 8 ms on the coarse grid, the alternation of the
+// last 10 steps against steps 5-15.
+TEST(Solid, SubIteratedCouplingHoldsALightSphereThatTheExplicitOneLoses) {
+  auto alternation = [](const fs::path& out, const std::string& extra) {
+    std::string log;
+    const std::string cmd = std::string(FREEFLIGHT_BINARY) + " " + FREEFLIGHT_SOURCE_DIR +
+                            "/cases/validation/settling_sphere.yaml -q --output " + out.string() +
+                            " --set grid.blocks[0].dims=[33,33,53] --set grid.blocks[1].dims=[33,17,17]"
+                            " --set grid.blocks[1].sphere.wall_spacing=0.02 --set time.dt=0.008 --set time.steps=40"
+                            " --set solid.reference_speed=0.1566 --set solid.density=1248 --set solid.virtual_added_mass=0" +
+                            extra;
+    fs::remove_all(out);
+    EXPECT_EQ(freeflight::test::run_command(cmd, log), 0) << log;
+    const auto rows = freeflight::test::read_csv_rows(out / "timeseries.csv");
+    std::vector<double> d2;  // |v_{n+1} - 2 v_n + v_{n-1}| of the settling velocity
+    for (std::size_t n = 1; n + 1 < rows.size(); ++n) d2.push_back(std::abs(rows[n + 1][8] - 2 * rows[n][8] + rows[n - 1][8]));
+    auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      return v[v.size() / 2];
+    };
+    if (d2.size() < 30) return std::array<double, 3>{0.0, 0.0, 0.0};
+    return std::array<double, 3>{median({d2.begin() + 5, d2.begin() + 15}), median({d2.end() - 10, d2.end()}),
+                                 rows.back()[8]};
+  };
+  const fs::path base = fs::path(FREEFLIGHT_TEST_TMP) / "validation";
+  const auto explicit_run = alternation(base / "light_sphere_explicit", "");
+  const auto sub = alternation(base / "light_sphere_subiterated", " --set solid.coupling_iterations=10");
+  std::printf("light sphere (1.3): alternation explicit %.2e -> %.2e, sub-iterated %.2e -> %.2e; V_z at 0.32 s %.4f / %.4f m/s\n",
+              explicit_run[0], explicit_run[1], sub[0], sub[1], explicit_run[2], sub[2]);
+  EXPECT_GT(explicit_run[1], explicit_run[0]);
+  EXPECT_LT(sub[1], 0.5 * sub[0]);
+  EXPECT_LT(sub[2], -0.1);  // it settles (0.17 m/s measured at 0.48 s)
+}

@@ -100,6 +100,11 @@ class FlowSystem {
   /// After every tile read its state from a snapshot: halos and boundary conditions (the receivers
   /// keep their stored values, so that a restart continues bitwise).
   void restored();
+  /// Sub-iterated coupling (flow_retry.cpp): keep_step_start() keeps every tile's time levels and the
+  /// connectivity before a step; back_to_step_start() puts them back, so that the step can be taken
+  /// again with the moving blocks placed anew (call moved() next).
+  void keep_step_start();
+  void back_to_step_start();
   /// "NAME ni nj nk; ..." of the whole grid: what a restart must find unchanged.
   const std::string& block_list() const { return m_block_list; }
   const flow::FlowParams& params() const { return m_p; }
@@ -218,6 +223,13 @@ class FlowSystem {
   std::vector<flow::BlockSolver*> local_solvers() const;
   std::vector<flow::ResidualScale> m_steady_scale;
   double m_steady_peak = 0.0;
+  /// keep_step_start(): per local tile the time levels (p, u, v, w), their count and time; the connectivity.
+  struct StepStart {
+    std::vector<std::array<std::vector<double>, 4>> now, before;
+    std::vector<int> levels;
+    std::vector<double> time;
+    overset::Connectivity conn;
+  } m_step_start;
 };
 
 }  // namespace freeflight::app

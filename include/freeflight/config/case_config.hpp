@@ -421,6 +421,8 @@ struct SolidConfig {
   double gravity = 9.80665;
   std::optional<double> reference_speed;
   double virtual_added_mass = 0.5;
+  std::int64_t coupling_iterations = 1;
+  double coupling_tolerance = 1.0e-3;
 
   template <class V>
   void fields(V& v) {
@@ -438,6 +440,14 @@ struct SolidConfig {
       "equation, with the acceleration of the previous step on the fluid's side (exact when the acceleration is "
       "steady; 0: the flier's plain explicit coupling, unstable for density ratios near 1; docs/overset.md, \"A free "
       "solid\").");
+    v("coupling_iterations", coupling_iterations, "", Rule::range(1, 50),
+      "1: explicit coupling (each step's body motion driven by the wrench of the step before). Above 1: sub-iterated "
+      "(implicit) coupling: the step is taken again, the body advanced with a new guess of the wrench at the step's "
+      "end (Aitken-relaxed), until the fluid's wrench agrees with the guess to coupling_tolerance or this many "
+      "flow steps were taken; each costs a flow step and a connectivity.");
+    v("coupling_tolerance", coupling_tolerance, "", Rule::open(0.0, 1.0),
+      "Sub-iterated coupling: the largest change of the force (and of the torque over D) between two guesses, "
+      "relative to the solid's weight less its buoyancy, at which a step is converged.");
   }
 };
 
