@@ -425,24 +425,28 @@ double FlowSystem::kinetic_energy() const {
 
 std::vector<forces::Wrench> FlowSystem::wall_forces(const flow::Vec3& about) const {
   constexpr int kSlot = 10;
-  std::vector<double> slots(kSlot * m_solids.size(), 0.0);
-  for (std::size_t m = 0; m < m_solids.size(); ++m) {
-    const std::size_t b = m_solids[m];
-    if (m_whole[b] < 0) continue;  // solved on another rank (a solid's block is never cut)
-    const forces::Wrench w =
-        forces::integrate(*m_local[static_cast<std::size_t>(m_whole[b])].solver, m_wall_face[b], m_p.nu, about);
-    double* s = slots.data() + kSlot * m;
+  // One slot per tile (a solid's block may be cut along its wall), summed in tile order.
+  const std::size_t tiles = m_overset ? m_tiles.size() : 1;
+  std::vector<double> slots(kSlot * tiles, 0.0);
+  for (const auto& lt : m_local) {
+    const int face = m_wall_face[lt.block];
+    if (face < 0) continue;
+    const forces::Wrench w = forces::integrate(*lt.solver, face, m_p.nu, about);
+    double* s = slots.data() + kSlot * static_cast<std::size_t>(lt.index);
     for (int a = 0; a < 3; ++a) s[a] = w.pressure[a], s[3 + a] = w.viscous[a], s[6 + a] = w.torque[a];
     s[9] = w.area;
   }
   if (m_overset) parallel::sum_all(slots.data(), static_cast<int>(slots.size()));  // one rank per slot: exact
   std::vector<forces::Wrench> out(m_solids.size());
   for (std::size_t m = 0; m < m_solids.size(); ++m) {
-    const double* s = slots.data() + kSlot * m;
-    out[m].pressure = flow::Vec3(s[0], s[1], s[2]);
-    out[m].viscous = flow::Vec3(s[3], s[4], s[5]);
-    out[m].torque = flow::Vec3(s[6], s[7], s[8]);
-    out[m].area = s[9];
+    const std::vector<int> own = m_overset ? m_tiles_of_block[m_solids[m]] : std::vector<int>{0};
+    for (int t : own) {
+      const double* s = slots.data() + kSlot * static_cast<std::size_t>(t);
+      out[m].pressure += flow::Vec3(s[0], s[1], s[2]);
+      out[m].viscous += flow::Vec3(s[3], s[4], s[5]);
+      out[m].torque += flow::Vec3(s[6], s[7], s[8]);
+      out[m].area += s[9];
+    }
   }
   return out;
 }

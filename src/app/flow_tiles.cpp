@@ -15,10 +15,12 @@
 
 namespace freeflight::app {
 
-/// Overset blocks in tiles: a block that stays where it is, has no axis face and needs no mass
-/// correction is cut along its non-periodic directions into tiles of at most flow.tile_points points;
-/// the others are one tile each. Tiles are placed on the ranks by their work (points times the sweeps
-/// a sub-iteration gives them).
+/// Overset blocks in tiles: a block that stays where it is is cut into tiles of at most flow.tile_points
+/// points along its directions that are neither periodic (an axis face needs its block periodic in i, so
+/// its poles stay whole) nor, for a solid's block, normal to its wall (every tile holds its share of the
+/// wall and whole wall-normal lines); moving blocks are one tile each. A corrected block's mass balance
+/// and a solid's wall forces are summed over its tiles. Tiles are placed on the ranks by their work
+/// (points times the sweeps a sub-iteration gives them).
 void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid::Block>& blocks,
                             const std::vector<std::array<flow::FaceBc, 6>>& fbc) {
   const std::size_t nb = blocks.size();
@@ -27,15 +29,9 @@ void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid:
     const auto& t = m_face_types[b];
     const config::BlockConfig& bc = c.grid->blocks[b];
     const bool fixed = !bc.motion && config::attachment(bc) == config::Attachment::kNone;
-    bool axis = false, overset_face = false, open = false;
-    for (int m = 0; m < 6; ++m) {
-      axis = axis || t[m] == flow::BcType::kAxis;
-      overset_face = overset_face || t[m] == flow::BcType::kOverset;
-      open = open || t[m] == flow::BcType::kFarfield || t[m] == flow::BcType::kOutlet;
-    }
-    const bool cut = fixed && !axis && !(overset_face && !open && m_p.mass_correction);
+    const int wall_dir = m_wall_face[b] >= 0 ? m_wall_face[b] / 2 : -1;
     req[b].points = m_global_dims[b];
-    for (int d = 0; d < 3; ++d) req[b].splittable[d] = cut && t[2 * d] != flow::BcType::kPeriodic;
+    for (int d = 0; d < 3; ++d) req[b].splittable[d] = fixed && t[2 * d] != flow::BcType::kPeriodic && d != wall_dir;
     req[b].work_per_point = m_wall_face[b] >= 0 ? double(m_p.wall_block_subiterations) : 1.0;
   }
   m_tiles = parallel::cut_into_tiles(req, c.flow ? c.flow->tile_points : config::FlowConfig{}.tile_points, 4);
@@ -60,10 +56,11 @@ void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid:
       if (tile.neighbour[m] >= 0) faces[m].type = flow::BcType::kHalo;
     flow::Coupling coupling;
     if (!whole) {
-      // A closed domain's pressure reference is the block's, held by one tile.
+      // A closed domain's pressure reference is the block's, held by one tile; a tile of an open block
+      // has none, though its own faces (halos and walls) may look closed.
+      coupling.decomposed = true;
       const grid::Dims n = blocks[b].dims();
       if (const auto ref = flow::BlockSolver::pressure_reference(n, fbc[b])) {
-        coupling.decomposed = true;
         if (tile.holds(*ref))
           coupling.pressure_reference = std::array<int, 3>{(*ref)[0] - tile.begin[0], (*ref)[1] - tile.begin[1],
                                                            (*ref)[2] - tile.begin[2]};
@@ -178,8 +175,7 @@ void FlowSystem::refresh_all() {
     const auto& p = m_routes[r].point;
     m_local[static_cast<std::size_t>(l)].solver->set_point(p[0], p[1], p[2], values[r]);
   }
-  for (std::size_t b = 0; b < size(); ++b)
-    if (m_whole[b] >= 0) apply_mass_correction(b, *m_local[static_cast<std::size_t>(m_whole[b])].solver);
+  apply_mass_corrections();
   exchange_halos();
   for (auto& t : m_local) t.solver->refresh();
 }

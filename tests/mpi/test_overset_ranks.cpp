@@ -77,6 +77,27 @@ TEST(OversetRanks, TaylorGreenIsBitwiseTheSameAtOneTwoThreeAndFourRanks) {
   }
 }
 
+// The coarse sphere with its O-grid cut along its wall into 3 tiles (the background into 11): the
+// enclosed block's mass correction (receiver_flux) and the wall forces are summed over tiles that sit on
+// different ranks, and give the same bits at 1, 2 and 3 ranks.
+TEST(OversetRanks, ASphereCutAlongItsWallIsTheSameAtOneTwoAndThreeRanks) {
+  const std::string c = case_file("validation/sphere_re100_coarse.yaml") +
+                        " -q --set flow.tile_points=10000 --set flow.steady_max_iterations=60";
+  std::vector<fs::path> outs;
+  for (int ranks : {1, 2, 3}) {
+    outs.push_back(tmp("sphere_tiles" + std::to_string(ranks)));
+    std::string log;
+    ASSERT_EQ(run(on(ranks) + " " + c + " --output " + outs.back().string(), log), 0) << log;
+  }
+  const std::string resolved = slurp(outs[0] / "case.resolved.yaml");
+  EXPECT_NE(resolved.find("tile_points: 10000"), std::string::npos);
+  EXPECT_NE(slurp(outs[0] / "freeflight.log").find("block 'sphere' in 3 tiles"), std::string::npos);
+  for (std::size_t r = 1; r < outs.size(); ++r) {
+    expect_same_csvs(outs[0], outs[r], std::to_string(r + 1) + " ranks");
+    EXPECT_EQ(h5diff(snap(outs[0], 60), snap(outs[r], 60), "/blocks"), 0) << r + 1 << " ranks";
+  }
+}
+
 TEST(OversetRanks, ARestartOnAnotherRankCountContinuesBitwise) {
   const std::string c = case_file("validation/taylor_green_overset.yaml") +
                         " -q --set time.steps=8 --set flow.max_subiterations=30 --set flow.tile_points=1000"

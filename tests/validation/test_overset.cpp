@@ -118,7 +118,7 @@ TEST(Overset, TaylorGreenWithATurningPatch) {
 // Steady flow past a sphere at Re = 100, the shipped case (cases/validation/sphere_re100.yaml: O-grid
 // 81 x 49 x 71 to 3 D overset on a 61 x 51 x 51 box 30 x 20 x 20 D, 440k points, about 3 minutes on one
 // core). Published: C_D = 1.09, L_s / D = 0.87 (Johnson & Patel 1999, J. Fluid Mech. 378). Issue 16's
-// targets, met on this grid: C_D within 1.5% (measured 1.1043, +1.3%), L_s / D within 0.03 (0.848); the
+// targets, met on this grid: C_D within 1.5% (measured 1.1046, +1.3%; 1.1043 before the tiles' pressure reference was fixed), L_s / D within 0.03 (0.848); the
 // separation angle (127.5 deg, target 127 +- 3) is plot_validation.py's, checked in tests/cli. Side forces
 // below 1e-3 of the drag.
 TEST(Overset, SphereAtReynolds100) {
@@ -146,4 +146,32 @@ TEST(Overset, SphereAtReynolds100) {
   EXPECT_NEAR(cd, 1.09, 0.015 * 1.09);
   EXPECT_NEAR(ls, 0.87, 0.03);
   EXPECT_LT(std::hypot(last[4], last[5]), 1e-3 * last[3]);
+}
+
+// The coarse sphere (cases/validation/sphere_re100_coarse.yaml) cut into thin tiles: the background in 11
+// tiles along x (5-6 points wide, most of them without a face that holds the pressure), the O-grid in 3
+// along its polar angle. Block Jacobi between the tiles changes the iteration, not the converged answer:
+// measured, 828 iterations to 1e-5 against 587 whole, F_x 0.444758 against 0.444792 (8e-5). Before each
+// tile of an open block stopped fixing its own pressure reference, those tiles held p = 0 at their first
+// point and the iteration stalled at 5.8e-5 of its peak (3000 iterations, F_x 0.445267). Tolerance: the
+// drag within 5e-4 of the whole grid's, both converged.
+TEST(Overset, ASphereInThinTilesConvergesToTheDragOfTheWholeGrids) {
+  double fx[2] = {0.0, 0.0};
+  const char* names[2] = {"sphere_whole", "sphere_thin_tiles"};
+  const char* options[2] = {"", " --set flow.tile_points=10000"};
+  for (int v = 0; v < 2; ++v) {
+    const fs::path out = fs::path(FREEFLIGHT_TEST_TMP) / "validation" / names[v];
+    fs::remove_all(out);
+    std::string log;
+    const std::string cmd = std::string(FREEFLIGHT_BINARY) + " " + FREEFLIGHT_SOURCE_DIR +
+                            "/cases/validation/sphere_re100_coarse.yaml -q --output " + out.string() + options[v];
+    ASSERT_EQ(freeflight::test::run_command(cmd, log), 0) << log;
+    const std::string full = freeflight::test::slurp(out / "freeflight.log");
+    EXPECT_NE(full.find("steady: converged after"), std::string::npos) << names[v];
+    const auto f = freeflight::test::read_csv_rows(out / "forces.csv");
+    ASSERT_FALSE(f.empty());
+    fx[v] = f.back()[3];
+  }
+  std::printf("coarse sphere: F_x whole %.6f, thin tiles %.6f (%.1e)\n", fx[0], fx[1], fx[1] / fx[0] - 1);
+  EXPECT_NEAR(fx[1], fx[0], 5e-4 * fx[0]);
 }

@@ -218,8 +218,11 @@ class FlowSystem {
   std::vector<double> m_mass_area, m_mass_delta;
   void setup_mass_correction();
   void update_mass_correction();
-  void apply_mass_correction(std::size_t b, flow::BlockSolver& self);
-  double receiver_flux_delta(std::size_t b, const flow::BlockSolver& self) const;
+  void set_receiver_flux_deltas();
+  void apply_mass_corrections();
+  bool any_mass_correction() const;
+  std::vector<std::vector<double>> block_sums(int width,
+                                              const std::function<void(std::size_t, const LocalTile&, double*)>& share) const;
   std::vector<flow::BlockSolver*> local_solvers() const;
   std::vector<flow::ResidualScale> m_steady_scale;
   double m_steady_peak = 0.0;
