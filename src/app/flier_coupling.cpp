@@ -44,7 +44,7 @@ void place_flier_blocks(FlowSystem& f, const kinematics::FlierPose& pose, const 
   const kinematics::FlierPose::Global now = pose.global(t, cm_now);
   for (std::size_t b = 0; b < f.size(); ++b) {
     const FrameMotion *f0 = frame_of(start, attached[b]), *f1 = frame_of(now, attached[b]);
-    if (f0 && f1) f.block(b).move(kinematics::placement(*f0, *f1, u.length, u.time, u.speed));
+    if (f0 && f1) f.move_block(b, kinematics::placement(*f0, *f1, u.length, u.time, u.speed));
   }
 }
 

@@ -60,9 +60,7 @@ void shift_indices(std::vector<T>& a, const grid::Block& b, const std::array<int
 void FlowSystem::place_block(std::size_t b, const core::Vec3& offset) {
   grid::RigidMotion m;
   m.p = offset;
-  m_blocks[b]->move(m);
-  for (auto& t : m_local)
-    if (t.block == b && t.grid != m_blocks[b]) t.grid->move(m);
+  move_block(b, m);
 }
 
 void FlowSystem::shift_block_state(std::size_t b, const core::Vec3& shift, const std::array<int, 3>& cells) {

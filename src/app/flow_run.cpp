@@ -151,7 +151,7 @@ class FlowRun final : public RunKind {
   /// Moves the blocks with a prescribed motion to time t and connects overset blocks there.
   void place(double t, const std::string& when) {
     for (std::size_t b = 0; b < m_flow.size(); ++b)
-      if (m_motion[b]) m_flow.block(b).move(kinematics::prescribed_motion(*m_motion[b], t));
+      if (m_motion[b]) m_flow.move_block(b, kinematics::prescribed_motion(*m_motion[b], t));
     m_flow.moved(when);
   }
   /// Forces on the walls of the solids about the origin: rows of forces.csv and/or log lines.

@@ -204,9 +204,26 @@ int FlowSystem::time_levels() const {
   return static_cast<int>(levels);
 }
 
+void FlowSystem::move_block(std::size_t b, const grid::RigidMotion& m) {
+  m_blocks[b]->move(m);
+  for (auto& t : m_local)
+    if (t.block == b && t.grid != m_blocks[b]) t.grid->move(m);
+}
+
 void FlowSystem::moved(const std::string& when) {
   for (auto& t : m_local)
     if (t.grid->moving()) t.solver->update_geometry();
+  // A moving block cut into tiles: the grid terms of a tile's halo ghosts are its neighbours' (collective).
+  bool cut_moving = false;
+  for (std::size_t b = 0; b < size() && m_overset; ++b)
+    cut_moving = cut_moving || (m_blocks[b]->moving() && m_tiles_of_block[b].size() > 1);
+  if (cut_moving) {
+    std::vector<std::vector<std::vector<double>*>> arrays(m_tiles.size());
+    for (auto& t : m_local) arrays[static_cast<std::size_t>(t.index)] = t.solver->grid_term_arrays();
+    m_halo->exchange(arrays);
+    for (auto& t : m_local)
+      if (t.grid->moving()) t.solver->grid_terms_exchanged();
+  }
   connect(when);
 }
 

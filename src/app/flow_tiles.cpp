@@ -15,23 +15,22 @@
 
 namespace freeflight::app {
 
-/// Overset blocks in tiles: a block that stays where it is is cut into tiles of at most flow.tile_points
-/// points along its directions that are neither periodic (an axis face needs its block periodic in i, so
-/// its poles stay whole) nor, for a solid's block, normal to its wall (every tile holds its share of the
-/// wall and whole wall-normal lines); moving blocks are one tile each. A corrected block's mass balance
-/// and a solid's wall forces are summed over its tiles. Tiles are placed on the ranks by their work
-/// (points times the sweeps a sub-iteration gives them).
+/// Overset blocks in tiles: every block is cut into tiles of at most flow.tile_points points along its
+/// directions that are neither periodic (an axis face needs its block periodic in i, so its poles stay
+/// whole) nor, for a solid's block, normal to its wall (every tile holds its share of the wall and whole
+/// wall-normal lines). A corrected block's mass balance and a solid's wall forces are summed over its
+/// tiles; a moving block's tiles move with it (move_block) and take their halo ghosts' grid terms from
+/// each other (moved). Tiles are placed on the ranks by their work (points times the sweeps a
+/// sub-iteration gives them).
 void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid::Block>& blocks,
                             const std::vector<std::array<flow::FaceBc, 6>>& fbc) {
   const std::size_t nb = blocks.size();
   std::vector<parallel::TileRequest> req(nb);
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& t = m_face_types[b];
-    const config::BlockConfig& bc = c.grid->blocks[b];
-    const bool fixed = !bc.motion && config::attachment(bc) == config::Attachment::kNone;
     const int wall_dir = m_wall_face[b] >= 0 ? m_wall_face[b] / 2 : -1;
     req[b].points = m_global_dims[b];
-    for (int d = 0; d < 3; ++d) req[b].splittable[d] = fixed && t[2 * d] != flow::BcType::kPeriodic && d != wall_dir;
+    for (int d = 0; d < 3; ++d) req[b].splittable[d] = t[2 * d] != flow::BcType::kPeriodic && d != wall_dir;
     req[b].work_per_point = m_wall_face[b] >= 0 ? double(m_p.wall_block_subiterations) : 1.0;
   }
   m_tiles = parallel::cut_into_tiles(req, c.flow ? c.flow->tile_points : config::FlowConfig{}.tile_points, 4);

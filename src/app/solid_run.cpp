@@ -263,7 +263,7 @@ class SolidRun final : public RunKind {
     const FrameMotion now = cm_frame(m_body, m_state, m_wrench, true);
     const FrameMotion p = kinematics::placement(built, now, m_units.length, m_units.time, m_units.speed);
     for (std::size_t b = 0; b < m_flow.size(); ++b)
-      if (m_attached[b]) m_flow.block(b).move(p);
+      if (m_attached[b]) m_flow.move_block(b, p);
     m_flow.moved(when);
   }
   /// The wrench of the last flow level: the walls' forces and torques about the CM, plus buoyancy; the

@@ -115,6 +115,19 @@ TEST(Overset, TaylorGreenWithATurningPatch) {
   EXPECT_NEAR(first_value(snap, "/blocks/patch/y"), 3.15 + (-1.15 * s - 1.15 * c), 1e-12);
 }
 
+// The turning patch cut into 2 tiles (flow.tile_points = 1000): the tiles move with their block and take
+// the grid terms of their halo ghosts from each other. Measured: 1.7237e-2 against 1.7220e-2 with the
+// patch whole (block Jacobi between the tiles at 30 sub-iterations); with the halo ghosts' grid terms left
+// at zero, 2.66e-2. Tolerance: within 2e-4 of the whole patch's error.
+TEST(Overset, TaylorGreenWithATurningPatchInTilesMatchesTheWholePatch) {
+  const std::string turning = " --set flow.max_subiterations=30 --set 'grid.blocks[1].motion.angular_velocity=[0,0,0.5]'";
+  const double whole = run_and_measure("tg_turning_whole", "taylor_green_overset.yaml", turning);
+  const double tiles = run_and_measure("tg_turning_tiles", "taylor_green_overset.yaml", turning + " --set flow.tile_points=1000");
+  EXPECT_NEAR(tiles, whole, 2e-4);
+  const std::string log = freeflight::test::slurp(fs::path(FREEFLIGHT_TEST_TMP) / "validation" / "tg_turning_tiles" / "freeflight.log");
+  EXPECT_NE(log.find("block 'patch' in 2 tiles"), std::string::npos);
+}
+
 // Steady flow past a sphere at Re = 100, the shipped case (cases/validation/sphere_re100.yaml: O-grid
 // 81 x 49 x 71 to 3 D overset on a 61 x 51 x 51 box 30 x 20 x 20 D, 440k points, about 3 minutes on one
 // core). Published: C_D = 1.09, L_s / D = 0.87 (Johnson & Patel 1999, J. Fluid Mech. 378). Issue 16's

@@ -109,7 +109,10 @@ class FlowSystem {
   const std::string& block_list() const { return m_block_list; }
   const flow::FlowParams& params() const { return m_p; }
 
-  /// After the run moved its blocks (grid::Block::move): the solvers take the new placement and the
+  /// Places block b rigidly relative to its reference position (grid::Block::move), its tiles on this
+  /// rank with it (a fixed block's tiles hold copies of its grid). Call moved() next.
+  void move_block(std::size_t b, const grid::RigidMotion& m);
+  /// After the run moved its blocks (move_block): the solvers take the new placement and the
   /// overset blocks are connected where they are now (`when` names the moment in messages). Throws
   /// core::InputError when the blocks cannot be connected.
   void moved(const std::string& when);

@@ -151,6 +151,11 @@ class BlockSolver {
   /// decomposed block the halo ghosts' grid terms come from the neighbours (collective: every part
   /// calls it). Call before step().
   void update_geometry();
+  /// The grid terms per direction (ghosts included), for a caller that fills the halo ghosts of a tile
+  /// of a moving block from its neighbours after update_geometry(); then grid_terms_exchanged().
+  std::vector<std::vector<double>*> grid_term_arrays() { return {&m_kt[0], &m_kt[1], &m_kt[2]}; }
+  /// After the halo ghosts of grid_term_arrays() were filled: the face terms from them.
+  void grid_terms_exchanged() { update_face_area_vectors(); }
   /// A stand-alone solver's block moved to `m` and update_geometry() (throws std::logic_error for a
   /// block the caller owns: move that block instead).
   void set_motion(const RigidMotion& m);
