@@ -9,9 +9,9 @@
 #   scripts/plot_validation.py sphere output/sphere_re100  # C_D, L_s / D, separation, the wake line, PNG
 #
 # C_D = F_x / (1/2 rho U^2 pi D^2 / 4) with rho = U = D = 1. Measured (17 Dec 2026, docs/overset.md, the
-# middle grid of a three-grid family): C_D = 1.1046 (+1.3% of 1.09), L_s / D = 0.848, separation 127.5 deg;
-# 918 iterations, 55 s on 2 ranks (the box in 2 tiles, the sphere grid in 3 along its polar angle), about
-# 2 minutes on one core; the same bits at any rank count.
+# middle grid of a three-grid family): C_D = 1.1044 (+1.3% of 1.09), L_s / D = 0.848, separation 127.5 deg;
+# 766 iterations, 47 s on 2 ranks (the box in 2 tiles, the sphere grid in 3 along its polar angle), about
+# 90 s on one core; the same bits at any rank count.
 # sphere_re100_coarse.yaml is the 128k-point grid for demonstrations (C_D +3.9%).
 
 case:
@@ -27,7 +27,7 @@ time:
 
 flow:
   beta: 5.0
-  cfl_tau: 20.0
+  cfl_tau: 1000.0                       # steady: 766 iterations to 1e-4 against 918 at 20, the same C_D, L_s, angle
   steady_max_iterations: 3000
   steady_tolerance: 1.0e-4              # C_D and L_s / D as at 1e-5 to the digits above
   initial_velocity: [1.0, 0.0, 0.0]

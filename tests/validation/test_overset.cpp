@@ -131,7 +131,7 @@ TEST(Overset, TaylorGreenWithATurningPatchInTilesMatchesTheWholePatch) {
 // Steady flow past a sphere at Re = 100, the shipped case (cases/validation/sphere_re100.yaml: O-grid
 // 81 x 49 x 71 to 3 D overset on a 61 x 51 x 51 box 30 x 20 x 20 D, 440k points, about 3 minutes on one
 // core). Published: C_D = 1.09, L_s / D = 0.87 (Johnson & Patel 1999, J. Fluid Mech. 378). Issue 16's
-// targets, met on this grid: C_D within 1.5% (measured 1.1046, +1.3%; 1.1043 before the tiles' pressure reference was fixed), L_s / D within 0.03 (0.848); the
+// targets, met on this grid: C_D within 1.5% (measured 1.1044, +1.3%, at cfl_tau 1000; 1.1046 at 20), L_s / D within 0.03 (0.848); the
 // separation angle (127.5 deg, target 127 +- 3) is plot_validation.py's, checked in tests/cli. Side forces
 // below 1e-3 of the drag.
 TEST(Overset, SphereAtReynolds100) {
