@@ -96,67 +96,93 @@ void place_tiles(std::vector<Tile>& tiles, int ranks) {
 
 TileHalo::TileHalo(std::vector<Tile> tiles, int ghosts) : m_tiles(std::move(tiles)), m_g(ghosts) {}
 
+namespace {
+
+/// The g layers from `first` along d of a tile of n points with g ghost layers (every point across d,
+/// ghosts too) as runs of contiguous doubles: `count` runs of `length`, run r starting at offset(r).
+/// Two tiles that are neighbours along d have the same runs across d, so they pair one to one.
+struct Slab {
+  std::size_t count = 0, length = 0;
+  std::array<std::size_t, 3> ext{};
+  int d = 0, first = 0, g = 0;
+  Slab(const std::array<int, 3>& n, int ghosts, int dir, int layer) : d(dir), first(layer), g(ghosts) {
+    for (int a = 0; a < 3; ++a) ext[a] = static_cast<std::size_t>(n[a] + 2 * g);
+    const auto ug = static_cast<std::size_t>(g);
+    if (d == 0) count = ext[1] * ext[2], length = ug;
+    if (d == 1) count = ext[2], length = ug * ext[0];
+    if (d == 2) count = 1, length = ug * ext[0] * ext[1];
+  }
+  std::size_t offset(std::size_t r) const {
+    const auto f = static_cast<std::size_t>(first + g);
+    if (d == 0) return r * ext[0] + f;                 // row (j, k) = r, i from `first`
+    if (d == 1) return (r * ext[1] + f) * ext[0];       // plane k = r, rows j from `first`
+    return f * ext[0] * ext[1];                         // planes k from `first`
+  }
+  std::size_t size() const { return count * length; }
+};
+
+void pack(const Slab& s, const std::vector<double>& a, double* out) {
+  for (std::size_t r = 0; r < s.count; ++r) std::copy_n(a.data() + s.offset(r), s.length, out + r * s.length);
+}
+
+void unpack(const Slab& s, const double* in, std::vector<double>& a) {
+  for (std::size_t r = 0; r < s.count; ++r) std::copy_n(in + r * s.length, s.length, a.data() + s.offset(r));
+}
+
+}  // namespace
+
 void TileHalo::exchange(const std::vector<std::vector<std::vector<double>*>>& arrays) const {
   const int g = m_g, me = world_rank();
-  // Layers along d of tile t: `first`..`first + g - 1` along d, every point (ghosts too) across it.
-  auto for_layers = [&](const Tile& t, const std::vector<std::vector<double>*>& a, int d, int first, auto&& visit) {
-    const auto n = t.size();
-    const int ext[3] = {n[0] + 2 * g, n[1] + 2 * g, n[2] + 2 * g};
-    int lo[3] = {-g, -g, -g}, hi[3] = {n[0] + g, n[1] + g, n[2] + g};
-    lo[d] = first;
-    hi[d] = first + g;
-    for (auto* v : a)
-      for (int k = lo[2]; k < hi[2]; ++k)
-        for (int j = lo[1]; j < hi[1]; ++j) {
-          const std::size_t row = (static_cast<std::size_t>(k + g) * ext[1] + static_cast<std::size_t>(j + g)) * ext[0];
-          for (int i = lo[0]; i < hi[0]; ++i) visit((*v)[row + static_cast<std::size_t>(i + g)]);
-        }
+  std::size_t slot = 0;  // the buffers are kept from call to call: the same sizes every time
+  auto buffer = [&](std::size_t size) -> std::vector<double>& {
+    if (slot == m_buffers.size()) m_buffers.emplace_back();
+    std::vector<double>& b = m_buffers[slot++];
+    b.resize(size);
+    return b;
   };
   for (int d = 0; d < 3; ++d) {
-    std::vector<std::vector<double>> sends, recvs;
-    std::vector<std::pair<int, int>> recv_into;  // (tile, face) of each receive
+    std::vector<std::pair<double*, int>> recvs;  // buffer and tile of each receive (buffers' data stay put)
+    std::vector<int> recv_face;
     std::vector<MPI_Request> req;
-    sends.reserve(2 * m_tiles.size());
-    recvs.reserve(2 * m_tiles.size());
     for (std::size_t t = 0; t < m_tiles.size(); ++t) {
       const Tile& tile = m_tiles[t];
       if (tile.rank != me) continue;
+      const auto nt = static_cast<std::size_t>(arrays[t].size());
       for (int side = 0; side < 2; ++side) {
         const int u = tile.neighbour[2 * d + side];
         if (u < 0) continue;
         const Tile& other = m_tiles[static_cast<std::size_t>(u)];
-        const int face_of_other = 2 * d + (1 - side);
-        const int first = side == 0 ? 0 : tile.size()[d] - g;
-        const int other_first = side == 0 ? other.size()[d] : -g;  // its ghost layers on that face
-        if (other.rank == me) {
-          std::vector<double> buf;
-          for_layers(tile, arrays[t], d, first, [&](double v) { buf.push_back(v); });
-          std::size_t m = 0;
-          for_layers(other, arrays[static_cast<std::size_t>(u)], d, other_first, [&](double& v) { v = buf[m++]; });
+        const Slab from(tile.size(), g, d, side == 0 ? 0 : tile.size()[d] - g);
+        if (other.rank == me) {  // straight into its ghost layers on that face
+          const Slab into(other.size(), g, d, side == 0 ? other.size()[d] : -g);
+          for (std::size_t v = 0; v < nt; ++v) {
+            const double* src = arrays[t][v]->data();
+            double* dst = arrays[static_cast<std::size_t>(u)][v]->data();
+            for (std::size_t r = 0; r < from.count; ++r) std::copy_n(src + from.offset(r), from.length, dst + into.offset(r));
+          }
           continue;
         }
-        sends.emplace_back();
-        for_layers(tile, arrays[t], d, first, [&](double v) { sends.back().push_back(v); });
+        std::vector<double>& out = buffer(nt * from.size());
+        for (std::size_t v = 0; v < nt; ++v) pack(from, *arrays[t][v], out.data() + v * from.size());
         req.emplace_back();
-        MPI_Isend(sends.back().data(), static_cast<int>(sends.back().size()), MPI_DOUBLE, other.rank,
-                  1000 + 6 * u + face_of_other, MPI_COMM_WORLD, &req.back());
+        MPI_Isend(out.data(), static_cast<int>(out.size()), MPI_DOUBLE, other.rank, 1000 + 6 * u + 2 * d + (1 - side),
+                  MPI_COMM_WORLD, &req.back());
         // And what comes back across the same face.
-        std::size_t count = 0;
-        for_layers(tile, arrays[t], d, side == 0 ? -g : tile.size()[d], [&](double) { ++count; });
-        recvs.emplace_back(count);
-        recv_into.emplace_back(static_cast<int>(t), 2 * d + side);
+        const Slab ghosts(tile.size(), g, d, side == 0 ? -g : tile.size()[d]);
+        std::vector<double>& in = buffer(nt * ghosts.size());
+        recvs.emplace_back(in.data(), static_cast<int>(t));
+        recv_face.push_back(2 * d + side);
         req.emplace_back();
-        MPI_Irecv(recvs.back().data(), static_cast<int>(count), MPI_DOUBLE, other.rank,
-                  1000 + 6 * static_cast<int>(t) + 2 * d + side, MPI_COMM_WORLD, &req.back());
+        MPI_Irecv(in.data(), static_cast<int>(in.size()), MPI_DOUBLE, other.rank, 1000 + 6 * static_cast<int>(t) + 2 * d + side,
+                  MPI_COMM_WORLD, &req.back());
       }
     }
     if (!req.empty()) MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE);
     for (std::size_t m = 0; m < recvs.size(); ++m) {
-      const auto [t, face] = recv_into[m];
-      const Tile& tile = m_tiles[static_cast<std::size_t>(t)];
-      std::size_t n = 0;
-      for_layers(tile, arrays[static_cast<std::size_t>(t)], d, face % 2 == 0 ? -g : tile.size()[d],
-                 [&](double& v) { v = recvs[m][n++]; });
+      const auto t = static_cast<std::size_t>(recvs[m].second);
+      const Tile& tile = m_tiles[t];
+      const Slab ghosts(tile.size(), g, d, recv_face[m] % 2 == 0 ? -g : tile.size()[d]);
+      for (std::size_t v = 0; v < arrays[t].size(); ++v) unpack(ghosts, recvs[m].first + v * ghosts.size(), *arrays[t][v]);
     }
   }
 }

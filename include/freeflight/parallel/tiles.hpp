@@ -67,6 +67,7 @@ class TileHalo {
  private:
   std::vector<Tile> m_tiles;
   int m_g;
+  mutable std::vector<std::vector<double>> m_buffers;  ///< send and receive buffers, kept between exchanges
 };
 
 /// Point-to-point exchange of buffers: send[r] goes to rank r, recv[r] (sized by the caller, zero for
