@@ -99,20 +99,26 @@ void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid:
 
 /// flow.far_tiles_every: a tile of a block without a wall that no route reaches or leaves lies away from the
 /// other blocks; its sweeps matter little to the wall forces (docs/method.md, "Far tiles"). Every rank finds
-/// the same tiles (the routes are global), so the answer does not depend on the rank count.
+/// the same tiles (the routes are global), so the answer does not depend on the rank count. The far tiles
+/// take their sub-iterations in turn, by phase: the phases count the far tiles of each parity of the lattice
+/// cell apart, so that each sub-iteration's far work is shared evenly by a checkerboard's two ranks.
 void FlowSystem::find_far_tiles(bool first) {
-  m_far.assign(m_tiles.size(), 0);
+  m_far.assign(m_tiles.size(), -1);
   if (m_p.far_tiles_every <= 1) return;
   std::vector<char> linked(m_tiles.size(), 0);
   for (const Route& r : m_routes) linked[static_cast<std::size_t>(r.to)] = linked[static_cast<std::size_t>(r.from)] = 1;
   long long points = 0, all = 0;
   int far = 0, candidates = 0;
+  int phase[2] = {0, 0};  // the next phase of each parity
   for (std::size_t t = 0; t < m_tiles.size(); ++t) {
     if (m_wall_face[static_cast<std::size_t>(m_tiles[t].block)] >= 0) continue;
     ++candidates;
     all += static_cast<long long>(m_tiles[t].points());
     if (linked[t]) continue;
-    m_far[t] = 1;
+    const auto& c = m_tiles[t].cell;
+    int& next = phase[(c[0] + c[1] + c[2]) % 2];
+    m_far[t] = next;
+    next = (next + 1) % m_p.far_tiles_every;
     ++far;
     points += static_cast<long long>(m_tiles[t].points());
   }
@@ -125,11 +131,11 @@ void FlowSystem::find_far_tiles(bool first) {
 }
 
 /// A far tile takes the first sub-iteration of a step and then every far_tiles_every-th, staggered by its
-/// index so that the far work per sub-iteration stays even; every other tile takes every one.
+/// phase so that the far work per sub-iteration stays even; every other tile takes every one.
 bool FlowSystem::takes_subiteration(std::size_t l, int it) const {
   const int t = m_local[l].index;
-  if (m_far.empty() || !m_far[static_cast<std::size_t>(t)] || it <= 1) return true;
-  return (it - 1 + t) % m_p.far_tiles_every == 0;
+  if (m_far.empty() || m_far[static_cast<std::size_t>(t)] < 0 || it <= 1) return true;
+  return (it - 1 + m_far[static_cast<std::size_t>(t)]) % m_p.far_tiles_every == 0;
 }
 
 std::vector<FlowSystem::Route> FlowSystem::routes(const std::vector<overset::Receiver>& list) const {

@@ -217,9 +217,10 @@ class FlowSystem {
   std::array<double, 2> m_seconds{0.0, 0.0};       ///< wall time in this rank's sweeps, in the exchanges
   std::vector<double> m_tile_seconds;              ///< per local tile: wall time in its sub-iterations
   std::vector<long long> m_tile_sweeps;            ///< per local tile: its sub-iterations (repeats included)
-  /// flow.far_tiles_every: per tile, whether it lies away from the other blocks (no receiver, no donor, its
-  /// block without a wall), found with each connectivity; per local tile, the norms of its last sub-iteration.
-  std::vector<char> m_far;
+  /// flow.far_tiles_every: per tile, -1, or when it lies away from the other blocks (no receiver, no donor,
+  /// its block without a wall; found with each connectivity) its phase in the far tiles' cycle of sweeps;
+  /// per local tile, the norms of its last sub-iteration.
+  std::vector<int> m_far;
   std::vector<flow::IterationStats> m_last_stats;
   std::string m_block_list;
   std::vector<std::size_t> m_solids;
