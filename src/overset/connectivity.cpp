@@ -251,38 +251,51 @@ struct Candidate {
   bool interior = false;  ///< no corner is a solid point or an outer receiver of the donor block
 };
 
-/// The real points of each block that this part computes: a run [lo, hi) of the block's real points
-/// in (k, j, i) order, the parts' runs cut from all blocks' real points in block order.
-struct PartRuns {
-  std::vector<std::size_t> lo, hi;
+/// The real points of the blocks cut into segments of at most kSegment points (in block order and each
+/// block's (k, j, i) order, never across two blocks) and dealt to the parts in turn: part q computes
+/// segments q, q + P, q + 2P, ... Dealt rather than cut into P runs, so that every part gets its share of
+/// the costly points (those near the other blocks' walls); the parts' results are put back in segment
+/// order, so the connectivity is the same for any number of parts.
+struct Segment {
+  std::size_t block = 0, lo = 0, hi = 0;  ///< real points [lo, hi) of the block, counted in (k, j, i) order
 };
 
+struct PartRuns {
+  std::vector<Segment> all;
+  std::size_t part = 0, parts = 1;
+  bool mine(std::size_t s) const { return s % parts == part; }
+};
+
+constexpr std::size_t kSegment = 1024;
+
 PartRuns part_runs(const std::vector<BlockView>& blocks, const Split& s) {
-  std::size_t total = 0;
-  for (const auto& v : blocks) total += static_cast<std::size_t>(v.block->dims().ni) * v.block->dims().nj * v.block->dims().nk;
-  const auto P = static_cast<std::size_t>(std::max(s.parts, 1)), q = static_cast<std::size_t>(s.part);
-  const std::size_t begin = total * q / P, end = total * (q + 1) / P;
   PartRuns r;
-  std::size_t first = 0;
-  for (const auto& v : blocks) {
-    const grid::Dims n = v.block->dims();
+  r.parts = static_cast<std::size_t>(std::max(s.parts, 1));
+  r.part = static_cast<std::size_t>(s.part);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const grid::Dims n = blocks[b].block->dims();
     const std::size_t count = static_cast<std::size_t>(n.ni) * n.nj * n.nk;
-    r.lo.push_back(std::clamp(begin, first, first + count) - first);
-    r.hi.push_back(std::clamp(end, first, first + count) - first);
-    first += count;
+    for (std::size_t lo = 0; lo < count; lo += kSegment) r.all.push_back({b, lo, std::min(count, lo + kSegment)});
   }
   return r;
 }
 
-/// Calls f(i, j, k, p) for the real points of block b in the part's run (i fastest).
+/// Calls f(i, j, k, p) for the real points m in [lo, hi) of B (counted in (k, j, i) order).
 template <class F>
-void for_each_point_of_run(const grid::Block& B, const PartRuns& r, std::size_t b, F&& f) {
+void for_each_point_of_segment(const grid::Block& B, const Segment& g, F&& f) {
   const grid::Dims n = B.dims();
-  for (std::size_t m = r.lo[b]; m < r.hi[b]; ++m) {
+  for (std::size_t m = g.lo; m < g.hi; ++m) {
     const int i = static_cast<int>(m % n.ni), j = static_cast<int>(m / n.ni % n.nj),
               k = static_cast<int>(m / (static_cast<std::size_t>(n.ni) * n.nj));
     f(i, j, k, B.index(i, j, k));
   }
+}
+
+/// Calls f(i, j, k, p) for the real points of block b in the part's segments (in order, i fastest).
+template <class F>
+void for_each_point_of_run(const grid::Block& B, const PartRuns& r, std::size_t b, F&& f) {
+  for (std::size_t s = 0; s < r.all.size(); ++s)
+    if (r.all[s].block == b && r.mine(s)) for_each_point_of_segment(B, r.all[s], f);
 }
 
 /// Bytes in and out: trivially copyable values appended and read back in order.
@@ -326,8 +339,8 @@ Bytes gathered(const Split& s, Bytes mine) {
   return all;
 }
 
-/// One flag array per block, every point of it filled in from the parts: each part computed its run
-/// with `value`, the gathered runs come in block and point order.
+/// One flag array per block, every point of it filled in from the parts: each part computed its segments
+/// with `value`, the gathered bytes come part by part, each part's segments in order.
 template <class T, class V>
 void share_flags(const std::vector<BlockView>& blocks, const Split& s, const PartRuns& runs,
                  std::vector<std::vector<T>>& flags, V&& value) {
@@ -336,8 +349,11 @@ void share_flags(const std::vector<BlockView>& blocks, const Split& s, const Par
   for (std::size_t b = 0; b < blocks.size(); ++b)
     for_each_point_of_run(*blocks[b].block, runs, b, [&](int, int, int, std::size_t p) { mine.put(value(b, p)); });
   Bytes all = gathered(s, std::move(mine));
-  for (std::size_t b = 0; b < blocks.size(); ++b)
-    for_each_point(*blocks[b].block, [&](int, int, int, std::size_t p) { flags[b][p] = all.get<T>(); });
+  for (std::size_t q = 0; q < runs.parts; ++q)
+    for (std::size_t g = q; g < runs.all.size(); g += runs.parts) {
+      const std::size_t b = runs.all[g].block;
+      for_each_point_of_segment(*blocks[b].block, runs.all[g], [&](int, int, int, std::size_t p) { flags[b][p] = all.get<T>(); });
+    }
 }
 
 /// What the rules compute per point, for every block.
@@ -620,6 +636,7 @@ struct PartResult {
   std::vector<Problem> problems;
   std::vector<Counts> counts;
   long long stale = 0;
+  std::vector<std::array<std::size_t, 3>> ends;  ///< per segment of the part: the three lists' sizes after it
 };
 
 PartResult connect_part(const std::vector<BlockView>& blocks, const Options& o, const PartRuns& runs, const Work& w,
@@ -631,7 +648,7 @@ PartResult connect_part(const std::vector<BlockView>& blocks, const Options& o, 
     const auto& ib = out.iblank[b];
     Counts& n = r.counts[b];
     const HoleInReach reaches(B);
-    for_each_point_of_run(B, runs, static_cast<std::size_t>(b), [&](int i, int j, int k, std::size_t p) {
+    auto visit = [&](int i, int j, int k, std::size_t p) {
       bool partial = false;
       if (o.previous && o.previous->iblank[b][p] == kHole && ib[p] != kHole) {
         // Revived: from the finest cell without a hole corner; a point that left a solid without one,
@@ -671,7 +688,12 @@ PartResult connect_part(const std::vector<BlockView>& blocks, const Options& o, 
       }
       if (partial) ++n.partial;
       r.receivers.push_back({b, {i, j, k}, *d});
-    });
+    };
+    for (std::size_t g = 0; g < runs.all.size(); ++g) {
+      if (runs.all[g].block != static_cast<std::size_t>(b) || !runs.mine(g)) continue;
+      for_each_point_of_segment(B, runs.all[g], visit);
+      r.ends.push_back({r.receivers.size(), r.revived.size(), r.problems.size()});
+    }
   }
   return r;
 }
@@ -688,25 +710,49 @@ void put(Bytes& out, const PartResult& r) {
   }
   for (const auto& c : r.counts) out.put(c);
   out.put(r.stale);
+  out.put(r.ends.size());
+  for (const auto& e : r.ends) out.put(e);
 }
 
-/// Appends a part's results (in part order, so the lists keep the order of the points).
-void take(Bytes& in, std::size_t nb, Connectivity& out) {
-  for (auto n = in.get<std::size_t>(); n > 0; --n) out.receivers.push_back(in.get<Receiver>());
-  for (auto n = in.get<std::size_t>(); n > 0; --n) out.revived.push_back(in.get<Receiver>());
+/// A part's results as put() wrote them.
+PartResult take(Bytes& in, std::size_t nb) {
+  PartResult r;
+  for (auto n = in.get<std::size_t>(); n > 0; --n) r.receivers.push_back(in.get<Receiver>());
+  for (auto n = in.get<std::size_t>(); n > 0; --n) r.revived.push_back(in.get<Receiver>());
   for (auto n = in.get<std::size_t>(); n > 0; --n) {
     Problem p;
     p.block = in.get<int>();
     p.point = in.get<std::array<int, 3>>();
     p.what = in.get_string();
-    out.problems.push_back(std::move(p));
+    r.problems.push_back(std::move(p));
   }
-  for (std::size_t b = 0; b < nb; ++b) {
-    const auto c = in.get<Counts>();
-    Counts& t = out.counts[b];
-    t.field += c.field, t.fringe += c.fringe, t.hole += c.hole, t.wall += c.wall, t.partial += c.partial;
+  for (std::size_t b = 0; b < nb; ++b) r.counts.push_back(in.get<Counts>());
+  r.stale = in.get<long long>();
+  for (auto n = in.get<std::size_t>(); n > 0; --n) r.ends.push_back(in.get<std::array<std::size_t, 3>>());
+  return r;
+}
+
+/// The parts' results in the order of the points: segment by segment, each from the part that computed it.
+void merge(const std::vector<PartResult>& parts, const PartRuns& runs, Connectivity& out) {
+  std::vector<std::size_t> next(parts.size(), 0);  // each part's next segment
+  for (std::size_t g = 0; g < runs.all.size(); ++g) {
+    const std::size_t q = g % runs.parts;
+    const PartResult& r = parts[q];
+    const std::size_t m = next[q]++;
+    if (m >= r.ends.size()) continue;  // the part computed no point of it (not reached: every segment is someone's)
+    const std::array<std::size_t, 3> from = m == 0 ? std::array<std::size_t, 3>{0, 0, 0} : r.ends[m - 1], to = r.ends[m];
+    out.receivers.insert(out.receivers.end(), r.receivers.begin() + from[0], r.receivers.begin() + to[0]);
+    out.revived.insert(out.revived.end(), r.revived.begin() + from[1], r.revived.begin() + to[1]);
+    out.problems.insert(out.problems.end(), r.problems.begin() + from[2], r.problems.begin() + to[2]);
   }
-  out.stale += in.get<long long>();
+  for (const PartResult& r : parts) {
+    for (std::size_t b = 0; b < out.counts.size(); ++b) {
+      const Counts& c = r.counts[b];
+      Counts& t = out.counts[b];
+      t.field += c.field, t.fringe += c.fringe, t.hole += c.hole, t.wall += c.wall, t.partial += c.partial;
+    }
+    out.stale += r.stale;
+  }
 }
 
 }  // namespace
@@ -729,7 +775,9 @@ Connectivity connect(const std::vector<BlockView>& blocks, const Options& o) {
   put(mine, connect_part(blocks, o, runs, w, out));
   const int parts = std::max(o.split.parts, 1);
   Bytes all = gathered(o.split, std::move(mine));
-  for (int q = 0; q < parts; ++q) take(all, nb, out);
+  std::vector<PartResult> results;
+  for (int q = 0; q < parts; ++q) results.push_back(take(all, nb));
+  merge(results, runs, out);
   out.first.assign(nb + 1, 0);
   for (const auto& r : out.receivers) ++out.first[static_cast<std::size_t>(r.block) + 1];
   for (std::size_t b = 0; b < nb; ++b) out.first[b + 1] += out.first[b];
