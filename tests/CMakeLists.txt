@@ -47,7 +47,7 @@ freeflight_unit_test(unit_grid
   LIBS freeflight::grid)
 
 freeflight_unit_test(unit_flow
-  SOURCES unit/flow/test_flux.cpp unit/flow/test_solver.cpp unit/flow/test_krylov.cpp
+  SOURCES unit/flow/test_flux.cpp unit/flow/test_solver.cpp unit/flow/test_krylov.cpp unit/flow/test_anderson.cpp
   LIBS freeflight::flow)
 
 freeflight_unit_test(unit_parallel

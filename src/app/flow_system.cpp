@@ -80,6 +80,7 @@ flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds) {
   p.lusgs_relaxation = fc.lusgs_relaxation;
   p.wall_block_subiterations = static_cast<int>(fc.wall_block_subiterations);
   p.far_tiles_every = static_cast<int>(fc.far_tiles_every);
+  p.anderson_depth = static_cast<int>(fc.anderson_depth);
   p.wall_normal_lines = fc.wall_normal_lines;
   switch (config::wall_pressure(fc)) {
     case config::WallPressure::kAcceleration: p.wall_pressure = flow::WallPressure::kAcceleration; break;
@@ -315,6 +316,7 @@ flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::Residu
   std::vector<flow::IterationStats> local;
   std::string failure;
   const double start = core::wall_seconds();
+  if (m_anderson) anderson_pack(m_anderson_x);
   m_tile_seconds.resize(m_local.size(), 0.0);
   m_tile_sweeps.resize(m_local.size(), 0);
   m_last_stats.resize(m_local.size());
@@ -349,6 +351,7 @@ flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::Residu
   const double swept = core::wall_seconds();
   m_seconds[0] += swept - start;
   agree(failure);
+  if (m_anderson) update_mass_correction(), anderson_mix();  // the mix includes the corrections' update
   refresh_all();
   flow::IterationStats all = gather_stats(local, it, peak, each);
   m_seconds[1] += core::wall_seconds() - swept;
@@ -399,18 +402,20 @@ flow::IterationStats FlowSystem::step(double dt, double t, const Watch& watch) {
   if (!m_overset && !watch) return m_local[0].solver->step(dt, t);
   for (auto& lt : m_local) lt.solver->begin_step(dt, t);
   setup_mass_correction();  // at every step: the faces' area where the blocks are now, the correction 0
+  begin_anderson();
   std::vector<flow::ResidualScale> scale(m_local.size());
   std::vector<flow::IterationStats> each;
   double peak = 0.0;
   flow::IterationStats all;
   for (int it = 1; it <= m_p.max_subiterations; ++it) {
     all = iterate_blocks(it, scale, peak, watch ? &each : nullptr);
-    update_mass_correction();
+    if (!m_anderson) update_mass_correction();
     all.converged = all.relative_residual < m_p.residual_drop && all.max_divergence < m_p.divergence_tolerance;
     if (watch) watch(it, each, all);
     if (all.converged) break;
   }
   for (auto& lt : m_local) lt.solver->end_step();
+  m_anderson.reset();
   return all;
 }
 

@@ -16,6 +16,7 @@
 #include "freeflight/config/case_config.hpp"
 #include "freeflight/config/options.hpp"
 #include "freeflight/core/rotation.hpp"
+#include "freeflight/flow/anderson.hpp"
 #include "freeflight/flow/solver.hpp"
 #include "freeflight/forces/surface.hpp"
 #include "freeflight/io/snapshot.hpp"
@@ -246,6 +247,15 @@ class FlowSystem {
   std::vector<std::vector<double>> block_sums(int width,
                                               const std::function<void(std::size_t, const LocalTile&, double*)>& share) const;
   std::vector<flow::BlockSolver*> local_solvers() const;
+  /// Anderson mixing of an unsteady step's sub-iterations (flow.anderson_depth; flow_anderson.cpp): the
+  /// mixer of this step, the points of each mixed local tile, the iterate before the sweeps and after them.
+  std::unique_ptr<flow::AndersonMixer> m_anderson;
+  std::vector<std::pair<std::size_t, std::vector<std::size_t>>> m_anderson_points;
+  std::vector<double> m_anderson_x, m_anderson_g;
+  void begin_anderson();
+  void anderson_pack(std::vector<double>& v) const;
+  void anderson_unpack(const std::vector<double>& v);
+  void anderson_mix();
   std::vector<flow::ResidualScale> m_steady_scale;
   double m_steady_peak = 0.0;
   /// keep_step_start(): per local tile the time levels (p, u, v, w), their count and time; the connectivity.

@@ -96,6 +96,7 @@ struct FlowConfig {
   bool wall_normal_lines = false;
   std::int64_t tile_points = 100000;
   std::int64_t far_tiles_every = 1;
+  std::int64_t anderson_depth = 0;
   std::string subiterations = "lusgs";
   std::int64_t krylov_vectors = 20;
   double krylov_tolerance = 0.05;
@@ -167,6 +168,14 @@ struct FlowConfig {
       "sub-iteration. The fly's background in 27 tiles with 8: 35% less time per step on one rank, its wall forces as close "
       "to a converged reference as with every tile every sub-iteration (docs/method.md, \"Far tiles\"). Steady solves "
       "take more iterations with it (the coarse sphere 1023 against 828), each cheaper.");
+    v("anderson_depth", anderson_depth, "", Rule::range(0, 30),
+      "Overset grids, `lusgs`, unsteady steps: Anderson acceleration of the sub-iterations. One sub-iteration of "
+      "the whole system (every tile's sweeps and the enclosed blocks' mass correction) is taken as a fixed-point "
+      "map, and its next iterate is mixed from the last this-many: a least-squares combination that for a linear "
+      "map is GMRES. It reaches the global modes that the tiles' exchange passes on slowly (the fly's pressure "
+      "level round the wings). Costs 2 x depth x 4 doubles per mixed point (the far tiles are left out) and a few "
+      "vector operations per sub-iteration; 0: off. The fly with 10: max |div u| at 30 sub-iterations about 3x "
+      "lower (docs/method.md, \"Anderson acceleration\").");
     v("subiterations", subiterations, "", Rule::one_of({"lusgs", "newton_krylov"}),
       "How an unsteady step's sub-iterations solve its equations: `lusgs` = one LU-SGS sweep pair in local "
       "pseudo-time per sub-iteration; `newton_krylov` = Newton steps whose linear systems GMRES solves "

@@ -63,6 +63,7 @@ struct FlowParams {
   /// of the system, the extra ones with the receivers held.
   int wall_block_subiterations = 1;
   int far_tiles_every = 1;  ///< overset: tiles away from the other blocks sweep every n-th sub-iteration (app::FlowSystem)
+  int anderson_depth = 0;   ///< overset, unsteady: Anderson mixing of the last n sub-iterations (0: off; app::FlowSystem)
   /// LU-SGS with the grid lines normal to the block's first wall face solved implicitly (lines.cpp).
   bool wall_normal_lines = false;
   /// Newton-Krylov sub-iterations (app::FlowSystem): GMRES vectors per Newton step and its tolerance.
