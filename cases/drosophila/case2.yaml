@@ -52,13 +52,14 @@ kinematics:
 time:
   steps_per_cycle: 400
 
-flow:                           # the sub-iterations (docs/method.md, "The fly's step"; measured on this grid)
-  max_subiterations: 45         # with the two below: F_x, F_z, N_y within 0.72/0.71/0.89% (RMS) of a
-  wall_block_subiterations: 3   # 300-sub-iteration reference over 40 steps (40 x 3: 0.82/0.83/1.02%)
+flow:                           # the sub-iterations (docs/method.md, "The fly's step", "Anderson acceleration")
+  max_subiterations: 45         # a step ends at residual_drop 1e-3 and max |div u| <= 1e-3 u_ref/c_m: a median of
+  divergence_tolerance: 1.0e-3  # 28.5 sub-iterations over 40 steps at two phases; F within 0.3% of a 100x tighter run
+  anderson_depth: 15            # each sub-iteration mixed from the last 15 (the near field's pressure level
+  wall_block_subiterations: 4   # crosses the blocks' interfaces slowly); the wall blocks sweep 4 times each
   lusgs_relaxation: 0.7         # the sweeps' radii x 0.7 (2.1% at 50 sub-iterations with 1.0, 1.1% with 0.7)
-  divergence_tolerance: 1.0e-3  # a step ends early only at residual_drop 1e-3 and max |div u| <= 1e-3 u_ref/c_m
   tile_points: 8500             # every block in tiles (the background in 27): the tiles away from the wings and body
-  far_tiles_every: 8            # sweep every 8th sub-iteration: 35% less work, the same 0.72/0.73/0.91% (docs/method.md)
+  far_tiles_every: 2            # sweep every 2nd sub-iteration (every 8th spoils the mixing: 31.5 with every 4th)
 
 dynamics:
   aerodynamics: cfd

@@ -12,8 +12,9 @@ namespace freeflight::app {
 
 namespace {
 /// The weight of a mass correction's uniform velocity against one point's state in the mixed vector: it
-/// moves the receivers of a whole overset face (measured on the fly: 30 against 0 took the steps of
-/// docs/method.md from 3.5e-3 to 1.0e-3 in max |div u| at 30 sub-iterations).
+/// moves the receivers of a whole overset face. Measured on the fly (steps 76-78 from the tethered snapshot
+/// at 75, depth 10, far tiles every 2nd, 30 sub-iterations): median max |div u| 3.5e-3 with the corrections
+/// left out of the mix, 1.0e-3 with them at weight 30 (300: 1.2e-3).
 constexpr double kMassWeight = 30.0;
 }  // namespace
 

@@ -124,7 +124,7 @@ void FlowSystem::find_far_tiles(bool first) {
   }
   if (first) {
     core::logger().info("far tiles: {} of the {} tiles of blocks without a wall ({} of their {} points) hold no receiver "
-                        "and give values to none; they take every {}th sub-iteration (flow.far_tiles_every){}",
+                        "and give values to none; they take one sub-iteration in {} (flow.far_tiles_every){}",
                         far, candidates, points, all, m_p.far_tiles_every,
                         candidates <= 1 ? " (lower flow.tile_points to cut the background into more tiles)" : "");
   }

@@ -89,7 +89,7 @@ std::vector<std::string> wall_time_forecast(const config::CaseConfig& c, const c
   std::string extra =
       overset ? fmt::format(", x {} for the overset work as measured on the shipped fly", kOversetOverhead) : "";
   if (overset && f.far_tiles_every > 1)
-    extra += fmt::format("; less by the share of the far tiles, which take every {}th sub-iteration", f.far_tiles_every);
+    extra += fmt::format("; less by the share of the far tiles, which take one sub-iteration in {}", f.far_tiles_every);
   return {fmt::format("estimated wall time: at most about {} on {} rank{} ({} x {} points{} at {:.2g} "
                       "point-sub-iterations/s per rank, measured now on a 48x48x16 block{}; steps that converge early "
                       "take less; the machine's speed varies, count on +-30%)",

@@ -65,6 +65,12 @@ Derived derive(const CaseConfig& c) {
     if (c.grid->blocks.size() > 1) {
       d.memory_bytes = with_ghosts * kTileDoublesPerPoint * sizeof(double);
       d.memory_bytes_every_rank = with_ghosts * kReplicatedDoublesPerPoint * sizeof(double);
+      if (c.flow && c.flow->anderson_depth > 0) {
+        // The mixer's 2 depth + 4 vectors of 4 unknowns per mixed point: every point, or with far tiles the
+        // share that is not far (the fly's near tiles: 35% of its points).
+        const double mixed = c.flow->far_tiles_every > 1 ? kAndersonNearShare : 1.0;
+        d.memory_bytes += with_ghosts * mixed * 4.0 * static_cast<double>(2 * c.flow->anderson_depth + 4) * sizeof(double);
+      }
     } else {
       d.memory_bytes = with_ghosts * kDoublesPerPoint * sizeof(double);
     }

@@ -147,14 +147,14 @@ TEST(Cli, DryRunPrintsTable2QuantitiesAndWritesTheResolvedCase) {
 }
 
 // The dry run's forecast: steps x sub-iterations x points (the body and wing blocks' 9801 + 2 x 15015
-// points three times) over the rate it measured, times the overset factor 1.4, consistent with the
+// points four times) over the rate it measured, times the overset factor 1.4, consistent with the
 // figures it prints; none without a fluid; the release workflow of a
 // free case that starts tethered.
 TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
   const fs::path out = scratch("forecast");
   const Result r = run(kTethered + " --dry-run --output " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  const std::string key = "2000 steps x up to 45 sub-iterations x 262908 points (those of body-fitted blocks x 3) at ";
+  const std::string key = "2000 steps x up to 45 sub-iterations x 262908 points (those of body-fitted blocks x 4) at ";
   const std::size_t at = r.output.find(key);
   ASSERT_NE(at, std::string::npos) << r.output;
   const double rate = std::stod(r.output.substr(at + key.size()));
@@ -165,7 +165,7 @@ TEST(Cli, DryRunForecastsTheWallTimeAndTheReleaseWorkflow) {
   std::string unit;
   in >> value >> unit;
   const double seconds = value * (unit == "h" ? 3600.0 : unit == "min" ? 60.0 : 1.0);
-  const double expected = 2000.0 * 45 * (262908 + 2 * 39831) * 1.4 / rate;
+  const double expected = 2000.0 * 45 * (262908 + 3 * 39831) * 1.4 / rate;
   EXPECT_NEAR(seconds / expected, 1.0, 0.06) << r.output;  // the printed rate and time are rounded
   EXPECT_GT(rate, 1e5);
   EXPECT_FALSE(contains(r, "released from its tethered phase"));

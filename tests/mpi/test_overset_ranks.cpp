@@ -113,7 +113,8 @@ TEST(OversetRanks, ARestartOnAnotherRankCountContinuesBitwise) {
 
 // The coarse fly (tethered, then free from its snapshot): 1 rank against 2 (tethered phase and restart)
 // and 3 and 4 (one run through both phases), every block in tiles (the background in 16, 10 of them far
-// from the wings and body, which take every 8th sub-iteration as the shipped case says).
+// from the wings and body, which take one sub-iteration in 2 as the shipped case says; the sub-iterations
+// Anderson-mixed, flow.anderson_depth, whose sums go tile by tile).
 TEST(OversetRanks, TheCoarseFlyIsTheSameAtAnyRankCountAndRestartsIntoFreeFlightOnTwo) {
   const std::string grid =
       " -q --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,30,21]'"

@@ -174,8 +174,9 @@ struct FlowConfig {
       "map, and its next iterate is mixed from the last this-many: a least-squares combination that for a linear "
       "map is GMRES. It reaches the global modes that the tiles' exchange passes on slowly (the fly's pressure "
       "level round the wings). Costs 2 x depth x 4 doubles per mixed point (the far tiles are left out) and a few "
-      "vector operations per sub-iteration; 0: off. The fly with 10: max |div u| at 30 sub-iterations about 3x "
-      "lower (docs/method.md, \"Anderson acceleration\").");
+      "vector operations per sub-iteration; 0: off. The shipped fly (15, with far_tiles_every 2 and 4 wall-block "
+      "sweeps) reaches both tolerances in a median of 29.5 sub-iterations where 45 left max |div u| at 5e-3, its "
+      "forces within 0.3-0.4% of a 100x tighter run (docs/method.md, \"Anderson acceleration\").");
     v("subiterations", subiterations, "", Rule::one_of({"lusgs", "newton_krylov"}),
       "How an unsteady step's sub-iterations solve its equations: `lusgs` = one LU-SGS sweep pair in local "
       "pseudo-time per sub-iteration; `newton_krylov` = Newton steps whose linear systems GMRES solves "

@@ -48,6 +48,9 @@ inline constexpr int kDoublesPerPoint = 136;
 /// the estimate adds 5%.
 inline constexpr int kTileDoublesPerPoint = 100;
 inline constexpr int kReplicatedDoublesPerPoint = 70;
+/// flow.anderson_depth with far tiles: the share of the points that are mixed (the shipped fly's near tiles:
+/// 90 753 of 262 908 points, 35%; the estimate takes 40%).
+inline constexpr double kAndersonNearShare = 0.4;
 
 /// Derives the quantities above from a case that passed validate().
 Derived derive(const CaseConfig& config);

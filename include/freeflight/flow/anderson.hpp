@@ -38,7 +38,9 @@ class AndersonMixer {
   int columns() const { return m_count; }
   int restarts() const { return m_restarts; }
 
-  static constexpr double kRestartGrowth = 100.0;
+  /// Measured on the fly: with 100 a step whose mixes stalled (step 94 from the tethered snapshot at 75)
+  /// ended at 6.9e-3 in max |div u|, with 2 at 1.6e-3; the other steps the same.
+  static constexpr double kRestartGrowth = 2.0;
 
  private:
   /// Per segment and column a: dF_a . dF_new and dF_a . f, then f . f; reduced; the replicated tail added.

@@ -48,8 +48,10 @@ TEST(Derived, GridPointsOfTable1AndMemoryEstimate) {
   EXPECT_EQ(d.grid_points, 61 * 69 * 53 + 33 * 33 * 9 + 2 * 33 * 35 * 13);
   const std::int64_t ghosts = 65 * 73 * 57 + 37 * 37 * 13 + 2 * 37 * 39 * 17;
   EXPECT_EQ(d.grid_points_with_ghosts, ghosts);
-  // Overset: the tiles' share, split over the ranks, and what every rank holds.
-  EXPECT_DOUBLE_EQ(d.memory_bytes, static_cast<double>(ghosts) * config::kTileDoublesPerPoint * 8.0);
+  // Overset: the tiles' share, split over the ranks (with the Anderson mixer's 2 x 15 + 4 vectors of 4 unknowns
+  // at the near tiles' share of the points), and what every rank holds.
+  const double mixer = config::kAndersonNearShare * 4.0 * (2 * 15 + 4);
+  EXPECT_DOUBLE_EQ(d.memory_bytes, static_cast<double>(ghosts) * (config::kTileDoublesPerPoint + mixer) * 8.0);
   EXPECT_DOUBLE_EQ(d.memory_bytes_every_rank, static_cast<double>(ghosts) * config::kReplicatedDoublesPerPoint * 8.0);
 }
 
