@@ -22,9 +22,9 @@ constexpr double kMassWeight = 30.0;
 /// point of the tiles that take every sub-iteration; far tiles are left out, they change in jumps) and an
 /// empty history.
 void FlowSystem::begin_anderson() {
-  m_anderson.reset();
   m_anderson_points.clear();
-  if (m_p.anderson_depth <= 0 || !m_overset) return;
+  m_anderson_on = m_p.anderson_depth > 0 && m_overset;
+  if (!m_anderson_on) return;
   std::vector<flow::AndersonMixer::Segment> segments;
   std::size_t n = 0;
   for (std::size_t l = 0; l < m_local.size(); ++l) {
@@ -40,8 +40,12 @@ void FlowSystem::begin_anderson() {
   }
   const std::size_t replicated = n;
   n += m_mass_delta.size();  // the same on every rank
-  m_anderson = std::make_unique<flow::AndersonMixer>(m_p.anderson_depth, n, std::move(segments),
-                                                     static_cast<int>(m_tiles.size()), replicated);
+  // Kept from step to step (its columns' storage; the history starts anew).
+  if (m_anderson)
+    m_anderson->restart(n, std::move(segments), static_cast<int>(m_tiles.size()), replicated);
+  else
+    m_anderson = std::make_unique<flow::AndersonMixer>(m_p.anderson_depth, n, std::move(segments),
+                                                       static_cast<int>(m_tiles.size()), replicated);
   m_anderson_x.assign(n, 0.0), m_anderson_g.assign(n, 0.0);
 }
 

@@ -316,7 +316,7 @@ flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::Residu
   std::vector<flow::IterationStats> local;
   std::string failure;
   const double start = core::wall_seconds();
-  if (m_anderson) anderson_pack(m_anderson_x);
+  if (m_anderson_on) anderson_pack(m_anderson_x);
   m_tile_seconds.resize(m_local.size(), 0.0);
   m_tile_sweeps.resize(m_local.size(), 0);
   m_last_stats.resize(m_local.size());
@@ -351,7 +351,7 @@ flow::IterationStats FlowSystem::iterate_blocks(int it, std::vector<flow::Residu
   const double swept = core::wall_seconds();
   m_seconds[0] += swept - start;
   agree(failure);
-  if (m_anderson) update_mass_correction(), anderson_mix();  // the mix includes the corrections' update
+  if (m_anderson_on) update_mass_correction(), anderson_mix();  // the mix includes the corrections' update
   refresh_all();
   flow::IterationStats all = gather_stats(local, it, peak, each);
   m_seconds[1] += core::wall_seconds() - swept;
@@ -409,13 +409,13 @@ flow::IterationStats FlowSystem::step(double dt, double t, const Watch& watch) {
   flow::IterationStats all;
   for (int it = 1; it <= m_p.max_subiterations; ++it) {
     all = iterate_blocks(it, scale, peak, watch ? &each : nullptr);
-    if (!m_anderson) update_mass_correction();
+    if (!m_anderson_on) update_mass_correction();
     all.converged = all.relative_residual < m_p.residual_drop && all.max_divergence < m_p.divergence_tolerance;
     if (watch) watch(it, each, all);
     if (all.converged) break;
   }
   for (auto& lt : m_local) lt.solver->end_step();
-  m_anderson.reset();
+  m_anderson_on = false;  // steady iterations and Newton-Krylov steps are not mixed
   return all;
 }
 

@@ -248,8 +248,9 @@ class FlowSystem {
                                               const std::function<void(std::size_t, const LocalTile&, double*)>& share) const;
   std::vector<flow::BlockSolver*> local_solvers() const;
   /// Anderson mixing of an unsteady step's sub-iterations (flow.anderson_depth; flow_anderson.cpp): the
-  /// mixer of this step, the points of each mixed local tile, the iterate before the sweeps and after them.
+  /// mixer (kept from step to step), the points of each mixed local tile, the iterate before the sweeps and after them.
   std::unique_ptr<flow::AndersonMixer> m_anderson;
+  bool m_anderson_on = false;  ///< within an unsteady step that mixes
   std::vector<std::pair<std::size_t, std::vector<std::size_t>>> m_anderson_points;
   std::vector<double> m_anderson_x, m_anderson_g;
   void begin_anderson();

@@ -31,6 +31,9 @@ class AndersonMixer {
   /// depth >= 1 differences kept; n unknowns in the packed vectors.
   AndersonMixer(int depth, std::size_t n, std::vector<Segment> segments, int ids, std::size_t replicated_begin);
 
+  /// Starts anew (an empty history) for another set of unknowns; the columns' storage is kept.
+  void restart(std::size_t n, std::vector<Segment> segments, int ids, std::size_t replicated_begin);
+
   /// x: the iterate G was applied to; g: G(x) in, the next iterate out. The history is dropped (and g
   /// left as it is) when |f| grows past `kRestartGrowth` times the smallest |f| seen since the last drop.
   void mix(const std::vector<double>& x, std::vector<double>& g, const Reduce& reduce);
@@ -51,8 +54,10 @@ class AndersonMixer {
   std::vector<Segment> m_segments;
   int m_ids;
   std::size_t m_replicated;
-  std::vector<std::vector<double>> m_dF, m_dG;  ///< a ring of `depth` columns
-  std::vector<double> m_f_prev, m_g_prev, m_f;
+  /// A ring of `depth` columns, in single precision: they only steer the mix (its fixed point is G's), and
+  /// streaming them is the mixer's cost.
+  std::vector<std::vector<float>> m_dF, m_dG;
+  std::vector<double> m_f_prev, m_g_prev;
   Eigen::MatrixXd m_gram;
   int m_count = 0, m_next = 0, m_newest = -1, m_restarts = 0;
   bool m_have_prev = false;
