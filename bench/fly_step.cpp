@@ -170,8 +170,10 @@ int main(int argc, char** argv) {
     const config::CaseConfig c = config::load_case(config::read_case_file(o.case_file), overrides);
     const config::Derived d = config::derive(c);
     core::logger().set_level(o.diagnose ? spdlog::level::debug : spdlog::level::warn);
-    const auto blocks = app::build_grids(c, d, std::filesystem::path(o.case_file).parent_path().string());
-    app::FlowSystem f(c, blocks, app::flow_params(c.flow ? *c.flow : config::FlowConfig{}, d.reynolds));
+    auto blocks = app::build_grids(c, d, std::filesystem::path(o.case_file).parent_path().string());
+    long long points = 0;
+    for (const auto& b : blocks) points += b.dims().points();
+    app::FlowSystem f(c, std::move(blocks), app::flow_params(c.flow ? *c.flow : config::FlowConfig{}, d.reynolds));
     const app::FlierUnits u = app::flier_units(c, d);
     const auto pose = app::make_flier_pose(c, d);
     const auto start = pose.global(c.time.start, app::initial_cm_frame(c));
@@ -195,8 +197,6 @@ int main(int argc, char** argv) {
       const flow::State q0(fc.initial_pressure, fc.initial_velocity[0], fc.initial_velocity[1], fc.initial_velocity[2]);
       f.initialize([&](flow::BlockSolver& s) { s.initialize(q0, c.time.start / d.t_ref); });
     }
-    long long points = 0;
-    for (const auto& b : blocks) points += b.dims().points();
     std::vector<double> seconds, its, drops, divs;
     const double beta = f.params().beta;
     for (std::int64_t n = first + 1; n <= first + o.steps; ++n) {

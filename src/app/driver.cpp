@@ -281,7 +281,7 @@ int run(const CliOptions& options) {
     }
     return export_kinematics(cfg, derived, out_dir);
   }
-  const std::unique_ptr<RunKind> kind = make_run_kind(cfg, derived, blocks);
+  const std::unique_ptr<RunKind> kind = make_run_kind(cfg, derived, std::move(blocks));  // the run holds the grid now
   if (const int code = stopped_during("setting up the solvers")) return code;
   return run_time_loop(*kind, cfg, derived, out_dir, options.restart, options.restart_interpolate);
 }

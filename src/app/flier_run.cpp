@@ -34,9 +34,9 @@ using kinematics::FrameMotion;
 
 class FlierRun final : public RunKind {
  public:
-  FlierRun(const config::CaseConfig& c, const config::Derived& d, const std::vector<grid::Block>& blocks)
+  FlierRun(const config::CaseConfig& c, const config::Derived& d, std::vector<grid::Block> blocks)
       : m_c(c), m_d(d), m_fc(c.flow ? *c.flow : config::FlowConfig{}), m_units(flier_units(c, d)),
-        m_flow(c, blocks, flow_params(m_fc, d.reynolds)),
+        m_flow(c, std::move(blocks), flow_params(m_fc, d.reynolds)),
         m_body(make_rigid_body(c)), m_mode(make_wrench_mode(c)), m_pose(make_flier_pose(c, d)),
         m_start(m_pose.global(c.time.start, initial_cm_frame(c))), m_phases(c, d.period),
         m_remesh(remesh_enabled(c), m_flow) {
@@ -201,9 +201,9 @@ class FlierRun final : public RunKind {
 }  // namespace
 
 std::unique_ptr<RunKind> make_flier_run(const config::CaseConfig& c, const config::Derived& d,
-                                        const std::vector<grid::Block>& blocks) {
+                                        std::vector<grid::Block> blocks) {
   if (blocks.size() < 2) throw core::InputError("a flier in the fluid needs a background block and the flier's blocks");
-  return std::make_unique<FlierRun>(c, d, blocks);
+  return std::make_unique<FlierRun>(c, d, std::move(blocks));
 }
 
 }  // namespace freeflight::app

@@ -20,9 +20,9 @@ constexpr int kSteadyEvery = 100;  ///< a steady run's log line and history row 
 
 class FlowRun final : public RunKind {
  public:
-  FlowRun(const config::CaseConfig& c, const config::Derived& d, const std::vector<grid::Block>& blocks)
+  FlowRun(const config::CaseConfig& c, const config::Derived& d, std::vector<grid::Block> blocks)
       : m_c(c), m_d(d), m_fc(*c.flow), m_steady(config::time_mode(c) == config::TimeMode::kSteady),
-        m_flow(c, blocks, flow_params(*c.flow, d.reynolds)) {
+        m_flow(c, std::move(blocks), flow_params(*c.flow, d.reynolds)) {
     for (const auto& b : c.grid->blocks) {
       m_motion.push_back(b.motion ? std::optional(make_prescribed_motion(*b.motion)) : std::nullopt);
       m_moving = m_moving || b.motion.has_value();
@@ -190,8 +190,8 @@ class FlowRun final : public RunKind {
 }  // namespace
 
 std::unique_ptr<RunKind> make_flow_run(const config::CaseConfig& c, const config::Derived& d,
-                                       const std::vector<grid::Block>& blocks) {
-  return std::make_unique<FlowRun>(c, d, blocks);
+                                       std::vector<grid::Block> blocks) {
+  return std::make_unique<FlowRun>(c, d, std::move(blocks));
 }
 
 }  // namespace freeflight::app

@@ -91,7 +91,7 @@ flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds) {
   return p;
 }
 
-FlowSystem::FlowSystem(const config::CaseConfig& c, const std::vector<grid::Block>& blocks, const flow::FlowParams& p)
+FlowSystem::FlowSystem(const config::CaseConfig& c, std::vector<grid::Block> blocks, const flow::FlowParams& p)
     : m_p(p), m_overset(blocks.size() > 1), m_block_list(app::block_list(blocks)) {
   const std::size_t nb = blocks.size();
   if (c.flow) m_initial = {c.flow->initial_pressure, c.flow->initial_velocity[0], c.flow->initial_velocity[1],
@@ -120,11 +120,12 @@ FlowSystem::FlowSystem(const config::CaseConfig& c, const std::vector<grid::Bloc
     m_global_dims.push_back({gn.ni, gn.nj, gn.nk});
   }
   if (!m_overset) {
-    decompose(blocks[0], fbc[0]);
+    decompose(std::move(blocks[0]), fbc[0]);
     return;
   }
-  for (const auto& b : blocks) m_blocks.push_back(std::make_shared<grid::Block>(b));
-  make_tiles(c, blocks, fbc);
+  for (auto& b : blocks) m_blocks.push_back(std::make_shared<grid::Block>(std::move(b)));
+  blocks.clear();
+  make_tiles(c, fbc);
   if (p.newton_krylov && p.mass_correction) {
     core::logger().warn("flow.subiterations = newton_krylov runs these overset blocks without flow.mass_correction (the "
                         "two are not combined yet; docs/method.md, \"The fly's step\"): their sub-iterations may stall");
@@ -133,11 +134,11 @@ FlowSystem::FlowSystem(const config::CaseConfig& c, const std::vector<grid::Bloc
 
 /// A single block cut into parts along its non-periodic directions; the parts exchange two ghost
 /// layers and their norms; LU-SGS sweeps each part with lagged halo values.
-void FlowSystem::decompose(const grid::Block& global, std::array<flow::FaceBc, 6> faces) {
-  auto local = std::make_shared<grid::Block>(global);
+void FlowSystem::decompose(grid::Block global, std::array<flow::FaceBc, 6> faces) {
+  auto local = std::make_shared<grid::Block>(std::move(global));
   flow::Coupling coupling;
   io::Hyperslab part;
-  const grid::Dims n = global.dims();
+  const grid::Dims n = local->dims();
   part.global = part.count = {n.ni, n.nj, n.nk};
   if (parallel::world_size() > 1) {
     const std::array<bool, 3> splittable{faces[0].type != flow::BcType::kPeriodic,
@@ -148,7 +149,8 @@ void FlowSystem::decompose(const grid::Block& global, std::array<flow::FaceBc, 6
     }
     const auto reference = flow::BlockSolver::pressure_reference(n, faces);
     const parallel::Decomposition dec = parallel::decompose({n.ni, n.nj, n.nk}, splittable, 4);
-    *local = grid::cut(global, dec.begin, dec.end);
+    grid::Block mine = grid::cut(*local, dec.begin, dec.end);
+    *local = std::move(mine);
     for (int f = 0; f < 6; ++f) {
       if (dec.neighbour[f] >= 0) faces[f].type = flow::BcType::kHalo;
       if (f % 2 == 1 && dec.neighbour[f] >= 0) m_locate_extra[f / 2] = 1;

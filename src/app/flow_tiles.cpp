@@ -22,9 +22,8 @@ namespace freeflight::app {
 /// tiles; a moving block's tiles move with it (move_block) and take their halo ghosts' grid terms from
 /// each other (moved). Tiles are placed on the ranks by their work (points times the sweeps a
 /// sub-iteration gives them).
-void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid::Block>& blocks,
-                            const std::vector<std::array<flow::FaceBc, 6>>& fbc) {
-  const std::size_t nb = blocks.size();
+void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<std::array<flow::FaceBc, 6>>& fbc) {
+  const std::size_t nb = m_blocks.size();
   std::vector<parallel::TileRequest> req(nb);
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& t = m_face_types[b];
@@ -45,7 +44,7 @@ void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid:
     const auto b = static_cast<std::size_t>(tile.block);
     m_tiles_of_block[b].push_back(static_cast<int>(t));
     if (tile.rank != me) continue;
-    const bool whole = tile.points() == static_cast<std::size_t>(blocks[b].dims().points());
+    const bool whole = tile.points() == static_cast<std::size_t>(m_blocks[b]->dims().points());
     LocalTile lt;
     lt.block = b;
     lt.index = static_cast<int>(t);
@@ -59,7 +58,7 @@ void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid:
       // A closed domain's pressure reference is the block's, held by one tile; a tile of an open block
       // has none, though its own faces (halos and walls) may look closed.
       coupling.decomposed = true;
-      const grid::Dims n = blocks[b].dims();
+      const grid::Dims n = m_blocks[b]->dims();
       if (const auto ref = flow::BlockSolver::pressure_reference(n, fbc[b])) {
         if (tile.holds(*ref))
           coupling.pressure_reference = std::array<int, 3>{(*ref)[0] - tile.begin[0], (*ref)[1] - tile.begin[1],
@@ -74,11 +73,11 @@ void FlowSystem::make_tiles(const config::CaseConfig& c, const std::vector<grid:
     m_local_of_tile[t] = static_cast<int>(m_local.size());
     m_local.push_back(std::move(lt));
   }
-  m_halo = std::make_unique<parallel::TileHalo>(m_tiles, blocks[0].ghosts());
+  m_halo = std::make_unique<parallel::TileHalo>(m_tiles, m_blocks[0]->ghosts());
   auto& log = core::logger();
   for (std::size_t b = 0; b < nb; ++b) {
     if (m_tiles_of_block[b].size() > 1)
-      log.info("tiles: block '{}' in {} tiles of at most {} points (flow.tile_points)", blocks[b].name(),
+      log.info("tiles: block '{}' in {} tiles of at most {} points (flow.tile_points)", m_blocks[b]->name(),
                m_tiles_of_block[b].size(), c.flow ? c.flow->tile_points : config::FlowConfig{}.tile_points);
   }
   if (parallel::world_size() > 1) {

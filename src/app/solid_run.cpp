@@ -99,14 +99,14 @@ FlierUnits solid_units(const config::CaseConfig& c, const config::Derived& d) {
 
 class SolidRun final : public RunKind {
  public:
-  SolidRun(const config::CaseConfig& c, const config::Derived& d, const std::vector<grid::Block>& blocks)
-      : m_c(c), m_d(d), m_fc(*c.flow), m_units(solid_units(c, d)), m_flow(c, blocks, flow_params(m_fc, d.reynolds)),
+  SolidRun(const config::CaseConfig& c, const config::Derived& d, std::vector<grid::Block> blocks)
+      : m_c(c), m_d(d), m_fc(*c.flow), m_units(solid_units(c, d)), m_flow(c, std::move(blocks), flow_params(m_fc, d.reynolds)),
         m_virtual(c.solid->virtual_added_mass * c.fluid.density * solid_volume(*c.solid)),
         m_body(with_virtual_mass(make_rigid_body(c), m_virtual)), m_mode(make_wrench_mode(c)),
         m_buoyancy(0.0, 0.0, c.fluid.density * solid_volume(*c.solid) * c.solid->gravity) {
     for (const auto& b : c.grid->blocks) m_attached.push_back(config::attachment(b) == config::Attachment::kBody);
     check_blocks();
-    measure_room(blocks);
+    measure_room();
     m_state = make_initial_state(c, m_body);
   }
 
@@ -226,10 +226,10 @@ class SolidRun final : public RunKind {
     }
   }
   /// The solid's blocks' reach from its CM and the fixed blocks' bounding box (grid units, as built).
-  void measure_room(const std::vector<grid::Block>& blocks) {
+  void measure_room() {
     m_lo = core::Vec3::Constant(1e300), m_hi = -m_lo;
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-      const grid::Block& g = blocks[b];
+    for (std::size_t b = 0; b < m_flow.size(); ++b) {
+      const grid::Block& g = m_flow.block(b);
       const grid::Dims d = g.dims();
       for (int k = 0; k < d.nk; ++k)
         for (int j = 0; j < d.nj; ++j)
@@ -324,9 +324,9 @@ class SolidRun final : public RunKind {
 }  // namespace
 
 std::unique_ptr<RunKind> make_solid_run(const config::CaseConfig& c, const config::Derived& d,
-                                        const std::vector<grid::Block>& blocks) {
+                                        std::vector<grid::Block> blocks) {
   if (blocks.size() < 2) throw core::InputError("a solid in the fluid needs a background block and the solid's block");
-  return std::make_unique<SolidRun>(c, d, blocks);
+  return std::make_unique<SolidRun>(c, d, std::move(blocks));
 }
 
 }  // namespace freeflight::app

@@ -397,7 +397,8 @@ void BlockSolver::apply_bcs(double t) {
         switch (bc.type) {
           case BcType::kWall: {
             // No slip on a wall moving with the block (plus the face's own velocity).
-            m_q[1][nb0] = vel.x() + xt[0][nb0], m_q[2][nb0] = vel.y() + xt[1][nb0], m_q[3][nb0] = vel.z() + xt[2][nb0];
+            m_q[1][nb0] = vel.x(), m_q[2][nb0] = vel.y(), m_q[3][nb0] = vel.z();
+            if (!xt[0].empty()) m_q[1][nb0] += xt[0][nb0], m_q[2][nb0] += xt[1][nb0], m_q[3][nb0] += xt[2][nb0];
             if (m_p.wall_pressure == WallPressure::kExtrapolate) {
               // Linear extrapolation from the interior along the grid line (d2p/ds2 = 0): the pressure
               // gradient at the wall is whatever the interior momentum balance gives (acceleration and

@@ -10,8 +10,6 @@ constexpr int kStep[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 
 Block::Block(std::string name, Dims dims, int ghosts) : m_name(std::move(name)), m_dims(dims), m_g(ghosts) {
   for (auto& a : m_x) a.assign(size(), 0.0);
-  for (auto& a : m_xt) a.assign(size(), 0.0);
-  for (auto& a : m_at) a.assign(size(), 0.0);
 }
 
 void Block::fill_ghosts() {
@@ -148,9 +146,13 @@ Vec3 Block::area_vector(int dir, int i, int j, int k) const {
 }
 
 void Block::move(const RigidMotion& m) {
-  if (!m_moving) m_x0 = m_x, m_metrics0 = m_metrics, m_moving = true;
-  m_motion = m;
   const std::size_t N = size();
+  if (!m_moving) {
+    m_x0 = m_x, m_metrics0 = m_metrics, m_moving = true;
+    for (auto& a : m_xt) a.assign(N, 0.0);
+    for (auto& a : m_at) a.assign(N, 0.0);
+  }
+  m_motion = m;
   std::array<std::array<std::vector<double>, 3>*, 3> S = {&m_metrics.s_xi, &m_metrics.s_eta, &m_metrics.s_zeta};
   const std::array<const std::array<std::vector<double>, 3>*, 3> S0 = {&m_metrics0.s_xi, &m_metrics0.s_eta,
                                                                        &m_metrics0.s_zeta};

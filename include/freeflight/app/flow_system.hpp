@@ -74,7 +74,8 @@ class FlowSystem {
   /// The case's blocks as solvers: one block decomposed over the ranks, or several overset blocks cut
   /// into tiles placed on the ranks. Throws core::InputError for faces the solver cannot treat. Not
   /// copyable: the solvers' hooks point here.
-  FlowSystem(const config::CaseConfig& c, const std::vector<grid::Block>& blocks, const flow::FlowParams& p);
+  /// `blocks` are moved in, not copied: the run holds one copy of their geometry.
+  FlowSystem(const config::CaseConfig& c, std::vector<grid::Block> blocks, const flow::FlowParams& p);
   FlowSystem(const FlowSystem&) = delete;
   FlowSystem& operator=(const FlowSystem&) = delete;
 
@@ -175,10 +176,9 @@ class FlowSystem {
   const overset::Change& connectivity_change() const { return m_change; }
 
  private:
-  void decompose(const grid::Block& global, std::array<flow::FaceBc, 6> faces);
+  void decompose(grid::Block global, std::array<flow::FaceBc, 6> faces);
   void rebuild_connectivity(const std::string& when);
-  void make_tiles(const config::CaseConfig& c, const std::vector<grid::Block>& blocks,
-                  const std::vector<std::array<flow::FaceBc, 6>>& fbc);
+  void make_tiles(const config::CaseConfig& c, const std::vector<std::array<flow::FaceBc, 6>>& fbc);
   /// Where each receiver of `list` is set (its tile) and read (its donor's tile, tile-local nodes).
   struct Route {
     int to = -1, from = -1;  ///< tiles (indices into all_tiles())

@@ -42,12 +42,14 @@ struct Derived {
 /// bench_fly_step), 1.25 real points per point with ghosts there: about 130 doubles; the estimate adds 5%.
 inline constexpr int kDoublesPerPoint = 136;
 /// Overset cases, solved in tiles (docs/parallel.md): doubles per point with ghosts of the tiles a rank
-/// solves, and of every block, which every rank holds (geometry, the connectivity, the cut tiles'
-/// copies). Measured on the shipped fly (peak RSS, 262 908 points, 1.25 with ghosts per real point):
-/// 403 MiB on one rank, 315 and 266 MiB on two (158 519 and 104 389 points): about 95 + 66 doubles;
-/// the estimate adds 5%.
+/// solves, and of every block, which every rank holds (geometry, the connectivity). Measured on the shipped
+/// fly (peak RSS, 262 908 points, 337 400 with ghosts): 403 MiB on one rank, 315 and 266 MiB on two (158 519
+/// and 104 389 points): about 95 + 66 doubles. Since the grid is moved into the run instead of copied and
+/// fixed blocks store no grid velocities (18 Dec 2026, session 13), 12 steps from the tethered snapshot peak
+/// at 427.9, 277.9, 220.6 and 201.7 MiB on the largest rank at 1-4 ranks (506.9, 348.5, 287.8, 268.3
+/// before): a fit A + B/P gives A = 123 MiB held by every rank, 48 doubles per point; the estimate adds 5%.
 inline constexpr int kTileDoublesPerPoint = 100;
-inline constexpr int kReplicatedDoublesPerPoint = 70;
+inline constexpr int kReplicatedDoublesPerPoint = 50;
 /// flow.anderson_depth with far tiles: the share of the points that are mixed (the shipped fly's near tiles:
 /// 90 753 of 262 908 points, 35%; the estimate takes 40%).
 inline constexpr double kAndersonNearShare = 0.4;

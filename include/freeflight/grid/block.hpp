@@ -102,7 +102,8 @@ class Block {
   /// Whether move() was called, and the last placement (identity before).
   bool moving() const { return m_moving; }
   const RigidMotion& motion() const { return m_motion; }
-  /// Grid-point velocity x_t and acceleration of the last move (zero for a block that never moved).
+  /// Grid-point velocity x_t and acceleration of the last move; empty for a block that never moved (a fixed
+  /// block holds no zeros: 48 bytes a point less on every rank that holds it).
   const std::array<std::vector<double>, 3>& velocity() const { return m_xt; }
   const std::array<std::vector<double>, 3>& acceleration() const { return m_at; }
 

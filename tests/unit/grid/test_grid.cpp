@@ -297,6 +297,10 @@ TEST(Block, RigidGridVelocityAndContiguousLayout) {
   Block b = make_sphere("s", {9, 7, 5}, 2, 0.5, 2.0, 0.1);
   b.compute_metrics();
   const Block ref = b;
+  // A block that never moved stores no grid velocities or accelerations (they are zero; the solvers read
+  // an empty array as zero): the fixed background's 48 bytes a point on every rank.
+  EXPECT_FALSE(b.moving());
+  for (int c = 0; c < 3; ++c) EXPECT_TRUE(b.velocity()[c].empty() && b.acceleration()[c].empty());
   // A placement turned by 0.7 rad about z and shifted: points at R x0 + p, velocity v + w x (x - p),
   // area vectors R S0, volumes unchanged; moves are relative to the first position, not the last.
   const Vec3 v(0.1, -0.2, 0.3), w(0.0, 0.0, 2.0), shift(1.0, 0.5, -0.25);
