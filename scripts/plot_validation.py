@@ -346,40 +346,107 @@ def sphere_wake(out, png, start=None, series=None):
 
 # ten Cate, Nieuwstad, Derksen & Van den Akker (2002), Phys. Fluids 14, 4012: experiment E4 (sphere D = 15 mm,
 # rho_s = 1120 kg/m^3, fluid 960 kg/m^3 and 0.058 Pa s, released with its bottom 120 mm above the floor of a
-# 100 x 100 x 160 mm box): the measured terminal velocity, m/s.
-TEN_CATE_E4 = 0.128
+# 100 x 100 x 160 mm box). The measured velocity against time (tests/validation/data, digitised); the paper's
+# u_inf = 0.128 m/s is the terminal velocity in an unbounded fluid (Abraham's correlation at Re 31.9 gives it).
+TEN_CATE_E4_U_INF = 0.128
+TEN_CATE_E4_DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "validation", "data",
+                                "ten_cate2002_e4_velocity.csv")
+
+
+def crossing(t, v, level):
+    """The first time v(t) reaches `level`, interpolated between samples (None if it never does)."""
+    i = np.where(v >= level)[0]
+    if not len(i):
+        return None
+    k = i[0]
+    if k == 0:
+        return t[0]
+    return t[k - 1] + (level - v[k - 1]) / (v[k] - v[k - 1]) * (t[k] - t[k - 1])
+
+
+def ten_cate_e4():
+    """The measurement: t, v, its plateau (the mean over t = 0.75-1.06 s) and the gap to the floor [m] from the
+    impact backwards (the integral of v from t to the impact: the release height is not needed)."""
+    e = np.genfromtxt(TEN_CATE_E4_DATA, delimiter=",", names=True, skip_header=1)
+    t, v = e["t"], e["v"]
+    plateau = float(v[(t >= 0.75) & (t <= 1.06)].mean())
+    fallen = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
+    return t, v, plateau, fallen[-1] - fallen
+
+
+def approach(gap, v, vmax, at):
+    """The velocity's loss against its largest where the gap first falls to `at` [D] (None if it does not)."""
+    i = np.where(gap <= at)[0]
+    if not len(i) or i[0] == 0:
+        return None
+    k = i[0]
+    vk = v[k - 1] + (at - gap[k - 1]) / (gap[k] - gap[k - 1]) * (v[k] - v[k - 1])
+    return vk / vmax - 1
 
 
 def settling(out, png):
     d = read_csv(os.path.join(out, "timeseries.csv"))
     D = resolved_value(out, "diameter")
     t, z, vz = d["t"], d["Z"], d["Vz"]
-    k = int(np.argmax(-vz))
-    ut = -vz[k]
+    v, gap = -vz, (z - D / 2) / D
+    k = int(np.argmax(v))
+    ut = v[k]
     e4 = abs(D - 0.015) < 1e-9 and abs(resolved_value(out, "density") - 960.0) < 1e-9
-    against = f", ten Cate et al. E4 {TEN_CATE_E4} m/s: {100 * (ut / TEN_CATE_E4 - 1):+.1f}%" if e4 else ""
+    against = ""
+    if e4:
+        te, ve, plateau, gap_e = ten_cate_e4()
+        against = (f"; ten Cate et al. E4 measured {plateau:.4f} m/s: {100 * (ut / plateau - 1):+.1f}% "
+                   f"(their unbounded u_inf {TEN_CATE_E4_U_INF}: {100 * (ut / TEN_CATE_E4_U_INF - 1):+.1f}%)")
     print(f"settling: terminal velocity {ut:.4f} m/s (the largest |V_z|, at t = {t[k]:.3f} s, gap to the floor "
-          f"{(z[k] - D / 2) / D:.2f} D{against})")
-    i95 = np.where(-vz >= 0.95 * ut)[0]
-    print(f"settling: 95% of it at t = {t[i95[0]]:.3f} s")
-    slow = np.where((np.arange(len(t)) > k) & (-vz <= 0.5 * ut))[0]
+          f"{gap[k]:.2f} D{against})")
+    t95 = crossing(t, v, 0.95 * ut)
+    line = f"settling: 95% of it at t = {t95:.3f} s"
+    if e4:
+        line += f" (measured: 95% of {plateau:.4f} at t = {crossing(te, ve, 0.95 * plateau):.3f} s)"
+        m = (te > 0) & (te <= min(t[k], 1.06))
+        if m.sum() >= 3:
+            rms = np.sqrt(np.mean((np.interp(te[m], t, v) - ve[m]) ** 2))
+            line += f"; v(t) against the measurement for t <= {te[m][-1]:.2f} s: RMS {rms:.4f} m/s ({100 * rms / plateau:.1f}%)"
+    print(line)
+    slow = np.where((np.arange(len(t)) > k) & (v <= 0.5 * ut))[0]
     if len(slow):
         print(f"settling: approach to the floor: half the terminal velocity at t = {t[slow[0]]:.3f} s, gap "
-              f"{(z[slow[0]] - D / 2) / D:.3f} D")
-    print(f"settling: final gap {(z[-1] - D / 2) / D:.3f} D at t = {t[-1]:.3f} s, V_z = {vz[-1]:.4f} m/s")
+              f"{gap[slow[0]]:.3f} D")
+    for at in (1.0, 0.6, 0.3):
+        ours = approach(gap[k:], v[k:], ut, at)
+        if ours is None:
+            continue
+        line = f"settling: at a gap of {at:g} D the velocity is {100 * ours:+.1f}% of its largest"
+        if e4:
+            ke = int(np.argmax(ve))
+            theirs = approach(gap_e[ke:] / D, ve[ke:], ve.max(), at)
+            if theirs is not None:
+                line += f" (measured {100 * theirs:+.1f}%)"
+        print(line)
+    print(f"settling: final gap {gap[-1]:.3f} D at t = {t[-1]:.3f} s, V_z = {vz[-1]:.4f} m/s")
     w = np.sqrt(d["Wx"] ** 2 + d["Wy"] ** 2 + d["Wz"] ** 2)
     print(f"settling: symmetry: largest |X|, |Y| {np.max(np.hypot(d['X'], d['Y'])) / D:.2e} D, |V_x|, |V_y| "
           f"{np.max(np.hypot(d['Vx'], d['Vy'])):.2e} m/s, |omega| {np.max(w):.2e} rad/s")
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    ax[0].plot(t, -vz, "-", label="freeflight")
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4))
+    ax[0].plot(t, v, "-", label="freeflight")
+    ax[2].plot(gap, v, "-", label="freeflight")
     if e4:
-        ax[0].axhline(TEN_CATE_E4, color="k", ls=":", label=f"{TEN_CATE_E4} m/s (ten Cate et al. 2002, E4)")
+        ax[0].plot(te, ve, "ko", ms=3, label="measured (ten Cate et al. 2002, E4)")
+        ax[0].axhline(TEN_CATE_E4_U_INF, color="k", ls=":", label=f"u_inf {TEN_CATE_E4_U_INF} m/s (unbounded)")
+        ax[1].plot(te, 0.12 / D - (np.concatenate([[0.0], np.cumsum(0.5 * (ve[1:] + ve[:-1]) * np.diff(te))])) / D,
+                   "ko", ms=3, label="measured, integrated")
+        ax[2].plot(gap_e / D, ve, "ko", ms=3, label="measured (gap from the impact)")
     ax[0].set_xlabel("t [s]")
     ax[0].set_ylabel("settling velocity -V_z [m/s]")
     ax[0].legend(fontsize=8)
-    ax[1].plot(t, (z - D / 2) / D, "-")
+    ax[1].plot(t, gap, "-", label="freeflight")
     ax[1].set_xlabel("t [s]")
     ax[1].set_ylabel("gap to the floor / D")
+    ax[1].legend(fontsize=8)
+    ax[2].set_xlim(0, 3)
+    ax[2].set_xlabel("gap to the floor / D")
+    ax[2].set_ylabel("settling velocity [m/s]")
+    ax[2].legend(fontsize=8)
     fig.suptitle(f"Settling sphere, D = {D * 1e3:g} mm")
     fig.tight_layout()
     fig.savefig(png, dpi=120)

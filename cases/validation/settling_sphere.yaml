@@ -1,8 +1,9 @@
 # A sphere settling under gravity in a closed box of silicone oil: experiment E4 of ten Cate, Nieuwstad,
 # Derksen & Van den Akker (2002, Phys. Fluids 14, 4012): sphere D = 15 mm, rho_s = 1120 kg/m^3, fluid
 # rho = 960 kg/m^3 and mu = 0.058 Pa s (nu = 6.0417e-5 m^2/s), container 100 x 100 x 160 mm with the
-# sphere's bottom released from rest 120 mm above the floor. Measured terminal velocity 0.128 m/s
-# (Re = u D / nu = 32); the sphere then slows as it nears the floor.
+# sphere's bottom released from rest 120 mm above the floor. The measured velocity levels off at 0.1230 m/s
+# (tests/validation/data/ten_cate2002_e4_velocity.csv; the paper's u_inf = 0.128 m/s, Re = 31.9, is the
+# terminal velocity in an unbounded fluid); the sphere then slows as it nears the floor.
 #
 #   freeflight cases/validation/settling_sphere.yaml       # timeseries.csv: z, v_z of the sphere's CM
 #   scripts/plot_validation.py settling output/settling_sphere
@@ -11,8 +12,8 @@
 # sphere's O-grid is built about the origin and placed at dynamics.initial.position (SI) at the start.
 # The fluid's force on the sphere plus the buoyancy rho V g drive the rigid body (docs/overset.md,
 # "A free solid"). The run ends (with a warning) when the O-grid, 1.5 D in radius, would reach the
-# floor: at t = 1.05 s, the sphere 1 D above it. Measured on this grid: 0.1196 m/s at most (-6.6%;
-# docs/results.md), 9 minutes on one core of a shared machine.
+# floor: at t = 1.05 s, the sphere 1 D above it. Measured on this grid: 0.1196 m/s at most (-2.8% of the
+# measured 0.1230; docs/overset.md, "A free solid"), 9 minutes on one core of a shared machine.
 
 case:
   name: settling_sphere
@@ -30,7 +31,7 @@ solid:
   gravity: 9.81                   # m/s^2
 
 time:
-  dt: 0.004                       # s = 0.0418 t_ref; the sphere moves about 0.035 D a step at 0.128 m/s
+  dt: 0.004                       # s = 0.0418 t_ref; the sphere moves about 0.033 D a step at 0.123 m/s
   end: 1.2                        # s (the O-grid reaches the floor first)
 
 flow:

@@ -120,5 +120,33 @@ sys.exit(abs(st / 0.137 - 1) > 0.01 or abs(cd / 0.656 - 1) > 0.005 or abs(cl / 0
 [ "$(grep -c . "$tmp/wake/series.csv")" -le 502 ] || fail "sphere_wake: --series longer than 500 rows"
 steady=$($py "$src/scripts/plot_validation.py" sphere_wake "$tmp/steady")
 grep -q "no shedding" <<<"$steady" || fail "sphere_wake: a steady wake: $steady"
+# plot_validation.py settling on a made-up fall: 0.97 times the measured E4 velocity (tests/validation/data) at the
+# measurement's own heights (integrated back from the impact): the largest velocity 0.97 x 0.12315 is -2.9% of the
+# measured plateau (0.1230, the mean over t = 0.75-1.06 s), v(t) 2-3.5% RMS off, the approach to the floor as measured.
+mkdir -p "$tmp/settle"
+printf 'solid:\n  diameter: 0.015\nfluid:\n  density: 960\n' > "$tmp/settle/case.resolved.yaml"
+$py - "$src/tests/validation/data/ten_cate2002_e4_velocity.csv" "$tmp/settle/timeseries.csv" <<'PY'
+import sys
+import numpy as np
+e = np.genfromtxt(sys.argv[1], delimiter=",", names=True, skip_header=1)
+t = np.arange(0.0, 1.16, 0.004)
+v = 0.97 * np.interp(t, e["t"], e["v"])
+fallen = np.concatenate([[0.0], np.cumsum(0.5 * (e["v"][1:] + e["v"][:-1]) * np.diff(e["t"]))])
+z = 0.0075 + np.interp(t, e["t"], fallen[-1] - fallen)
+cols = "step,t,t_over_T,X,Y,Z,Vx,Vy,Vz,e0,e1,e2,e3,Wx,Wy,Wz"
+with open(sys.argv[2], "w") as f:
+    f.write("# made up\n" + cols + "\n")
+    for i in range(len(t)):
+        f.write(f"{i},{t[i]},{t[i]},0,0,{z[i]},0,0,{-v[i]},1,0,0,0,0,0,0\n")
+PY
+settle=$($py "$src/scripts/plot_validation.py" settling "$tmp/settle")
+grep -q "measured 0.1230 m/s: -2.9%" <<<"$settle" || fail "plot_validation settling: $settle"
+$py -c "
+import re, sys
+s = sys.argv[1]
+rms = float(re.search(r'RMS [0-9.]+ m/s \(([0-9.]+)%\)', s).group(1))
+ours, theirs = map(float, re.search(r'gap of 0.6 D the velocity is ([-+0-9.]+)% of its largest \(measured ([-+0-9.]+)%\)', s).groups())
+sys.exit(not (2.0 < rms < 3.5) or abs(ours - theirs) > 0.3)" "$settle" || fail "plot_validation settling: $settle"
+[ -f "$tmp/settle/settling.png" ] || fail "settling: no figure beside the data"
 [ -z "$(ls -A "$tmp/cwd")" ] || fail "something was written into the current folder: $(ls "$tmp/cwd")"
 echo "plot_scripts.sh: all forms of --out as documented"

@@ -1,16 +1,15 @@
 // A free solid in the fluid against an experiment: the sphere of ten Cate et al. (2002, Phys. Fluids 14,
 // 4012), experiment E4 (D = 15 mm, rho_s = 1120 kg/m^3 in oil of 960 kg/m^3 and 0.058 Pa s, a closed
-// 100 x 100 x 160 mm box), settling from rest: measured terminal velocity 0.128 m/s (Re = 32).
+// 100 x 100 x 160 mm box), settling from rest: the measured velocity levels off at 0.1230 m/s (the mean of
+// the measurement over t = 0.75-1.06 s, tests/validation/data/ten_cate2002_e4_velocity.csv; the paper's
+// u_inf = 0.128 m/s, Re 31.9, is the terminal velocity in an unbounded fluid, which the box's walls lower).
 // cases/validation/settling_sphere.yaml on grids the suite can afford (the box 33 x 33 x 53, the sphere
 // 33 x 17 x 17, dt = 8 ms, to t = 0.96 s, when the sphere is 1.5 D above the floor; about 1.5 minutes): the
-// largest settling velocity, no sideways drift or rotation (the case is symmetric), and a restart from a
-// snapshot continuing the straight run bit for bit.
+// largest settling velocity within 5% of the measured one (the issue's limit for this grid), no sideways drift
+// or rotation (the case is symmetric), and a restart from a snapshot continuing the straight run bit for bit.
 //
-// Measured: 0.1182 m/s on this grid, 0.1196 m/s on the shipped one (-7.7% and -6.6%; docs/overset.md).
-// The issue's targets (3% shipped, 5% here) are not met: the solver's fixed sphere at the same Re has
-// C_D +4.4% against Clift, Grace & Weber (issue 16 item 1, -2.2% in velocity), and the closed box costs
-// our run 2.6% against one 3x wider. The limit here, 9%, is what this grid gives plus a margin; a coupling
-// that dropped the buoyancy (7x the net weight) or weighed the virtual mass (4x) would be far outside it.
+// Measured: 0.1182 m/s on this grid (-3.9%), 0.1196 m/s on the shipped one (-2.8%; docs/overset.md). A coupling
+// that dropped the buoyancy (7x the net weight) or weighed the virtual mass (4x) would be far outside the limit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -48,10 +47,11 @@ TEST(Solid, ASphereSettlesAtTenCatesTerminalVelocity) {
     drift = std::max(drift, std::hypot(r[3], r[4]));
     spin = std::max({spin, std::abs(r[13]), std::abs(r[14]), std::abs(r[15])});
   }
-  std::printf("settling sphere (coarse): terminal velocity %.4f m/s (ten Cate E4 0.128, %+.1f%%), sideways %.1e m, "
-              "rotation %.1e rad/s, final z %.5f m\n",
-              ut, 100 * (ut / 0.128 - 1), drift, spin, rows.back()[5]);
-  EXPECT_NEAR(ut, 0.128, 0.09 * 0.128);
+  const double measured = 0.1230;  // m/s, ten Cate E4's level (above)
+  std::printf("settling sphere (coarse): terminal velocity %.4f m/s (ten Cate E4 measured %.4f, %+.1f%%), sideways "
+              "%.1e m, rotation %.1e rad/s, final z %.5f m\n",
+              ut, measured, 100 * (ut / measured - 1), drift, spin, rows.back()[5]);
+  EXPECT_NEAR(ut, measured, 0.05 * measured);
   // Not exactly zero: the O-grid's axis (along x) breaks the box's symmetry at the level of the discretisation
   // (measured: 1.5e-6 m and 1.4e-4 rad/s at t = 0.8 s; the settling rate u / D is 8 rad/s).
   EXPECT_LT(drift, 1e-5);   // m, against a fall of about 100 mm
