@@ -20,6 +20,7 @@ namespace {
 using detail::is_array;
 using detail::is_optional;
 using detail::is_vector;
+using detail::effective_rule;
 using detail::Section;
 using detail::type_name;
 
@@ -122,7 +123,8 @@ class Reader {
       : m_map(map), m_path(std::move(path)), m_ctx(ctx), m_mark(mark) {}
 
   template <class T>
-  void operator()(std::string_view key, T& value, std::string_view, const Rule& rule, std::string_view) {
+  void operator()(std::string_view key, T& value, std::string_view, const Rule& given, std::string_view) {
+    const Rule rule = effective_rule<T>(given);
     const std::string k(key);
     m_known.push_back(k);
     const std::string path = m_path.empty() ? k : m_path + "." + k;

@@ -101,4 +101,36 @@ std::string type_name() {
   }
 }
 
+/// True when T is an integer, or an optional, list or array of them (bool is not an integer here).
+template <class T>
+constexpr bool holds_integers() {
+  if constexpr (is_optional<T>::value) {
+    return holds_integers<typename is_optional<T>::inner>();
+  } else if constexpr (is_array<T>::value) {
+    return holds_integers<typename is_array<T>::inner>();
+  } else if constexpr (is_vector<T>::value) {
+    return holds_integers<typename is_vector<T>::inner>();
+  } else {
+    return std::is_integral_v<T> && !std::is_same_v<T, bool>;
+  }
+}
+
+/// The largest value an integer key takes: counts are used as 32-bit integers in the solver, so a larger one is
+/// refused by the reader rather than wrapped.
+inline constexpr double kMaxCaseInteger = 2147483647.0;
+
+/// The rule a key is read and documented with: its own, and for an integer key at most kMaxCaseInteger.
+template <class T>
+Rule effective_rule(const Rule& rule) {
+  if constexpr (holds_integers<T>()) {
+    if (!rule.hi || *rule.hi > kMaxCaseInteger) {
+      Rule r = rule;
+      r.hi = kMaxCaseInteger;
+      r.hi_open = false;
+      return r;
+    }
+  }
+  return rule;
+}
+
 }  // namespace freeflight::config::detail

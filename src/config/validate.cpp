@@ -330,6 +330,12 @@ void check_grid(CaseConfig& c, Diagnostics& d) {
     if (b.motion && c.time.mode == "steady") {
       d.error(path + ".motion", fmt::format("block '{}': a moving block needs time.mode unsteady", b.name));
     }
+    const bool body_fitted = b.generator == "sphere" || b.generator == "body" || b.generator == "wing";
+    if (body_fitted && b.dims && (*b.dims)[2] < 3) {
+      d.error(path + ".dims", fmt::format("block '{}': a body-fitted block needs at least 3 points in k (the wall, one "
+                                          "inner point and the outer boundary), not {}",
+                                          b.name, (*b.dims)[2]));
+    }
     if (b.generator == "plot3d" && !b.plot3d) {
       d.error(path, fmt::format("block '{}' (generator plot3d) needs a 'plot3d:' section naming the file", b.name));
     }

@@ -100,7 +100,8 @@ class DocWriter {
  public:
   DocWriter(std::string prefix, std::string& out) : m_prefix(std::move(prefix)), m_out(out) {}
   template <class T>
-  void operator()(std::string_view key, T& value, std::string_view unit, const Rule& rule, std::string_view meaning) {
+  void operator()(std::string_view key, T& value, std::string_view unit, const Rule& given, std::string_view meaning) {
+    const Rule rule = detail::effective_rule<T>(given);
     const std::string path = m_prefix.empty() ? std::string(key) : m_prefix + "." + std::string(key);
     using Inner = detail::unwrap_optional_t<T>;
     std::string dflt;

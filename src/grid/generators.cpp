@@ -100,13 +100,25 @@ std::vector<double> clustered_distances(int n, double first, double total) {
     for (int k = 0; k < n; ++k) d[k] = total * k / cells;
     return d;
   }
+  if (cells < 2) {  // one cell cannot start with `first` and end at `total`: no ratio exists
+    throw core::InputError(fmt::format("a wall-normal distribution needs at least 3 points to start at a spacing of {} "
+                                       "and span {}; {} given",
+                                       first, total, n));
+  }
   auto length = [&](double r) {
     double sum = 0.0, p = first;
     for (int m = 0; m < cells; ++m) sum += p, p *= r;
     return sum;
   };
   double lo = 1.0, hi = 2.0;
-  while (length(hi) < total) hi *= 2.0;
+  while (length(hi) < total) {
+    hi *= 2.0;
+    if (hi > 1e6) {
+      throw core::InputError(fmt::format("a wall-normal distribution of {} points cannot span {} from a first spacing "
+                                         "of {}: the spacings would grow by more than 1e6 a cell",
+                                         n, total, first));
+    }
+  }
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     (length(mid) < total ? lo : hi) = mid;

@@ -367,7 +367,7 @@ struct BlockConfig {
     v("generator", generator, "", Rule::one_of({"cartesian", "sphere", "body", "wing", "plot3d"}).must(),
       "How the block is made; the section of the same name holds its parameters.");
     v("dims", dims, "", Rule::range(2, 100000).sizes(3, 3),
-      "Points in i, j, k (required except for plot3d, where the file gives them); at most 100000 each.");
+      "Points in i, j, k (required except for plot3d, where the file gives them); at most 100000 each; a body-fitted block (sphere, body, wing) needs at least 3 in k.");
     v("attached_to", attached_to, "", Rule::one_of({"none", "body", "right_wing", "left_wing"}),
       "Rigid frame the block moves with (`none`: fixed in the global frame).");
     v("cartesian", cartesian, "", Rule::any(), "Parameters of the `cartesian` generator.");

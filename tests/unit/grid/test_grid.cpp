@@ -190,6 +190,25 @@ TEST(Cartesian, UniformCoreAndSmoothStretching) {
   EXPECT_THROW(stretched_axis(11, -30.0, 30.0, -4.0, 4.0, 1.2, "x"), core::InputError);
 }
 
+// Wall-normal clustering: the first spacing and the total are met with a constant ratio (the sum of the geometric
+// series); one cell cannot meet both and a ratio beyond 1e6 a cell is no grid: both refused, never a hang.
+TEST(Clustering, TheFirstSpacingAndTheTotalAreMetWithAConstantRatio) {
+  const auto d = grid::clustered_distances(9, 0.01, 1.0);
+  ASSERT_EQ(d.size(), 9u);
+  EXPECT_DOUBLE_EQ(d.front(), 0.0);
+  EXPECT_NEAR(d.back(), 1.0, 1e-14);
+  EXPECT_NEAR(d[1], 0.01, 1e-9);
+  const double r = (d[2] - d[1]) / d[1];
+  double sum = 0.0;
+  for (int m = 0; m < 8; ++m) sum += 0.01 * std::pow(r, m);
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  for (int k = 2; k < 8; ++k) EXPECT_NEAR((d[k + 1] - d[k]) / (d[k] - d[k - 1]), r, 1e-9);
+  EXPECT_THROW(grid::clustered_distances(2, 0.01, 1.0), core::InputError);
+  EXPECT_THROW(grid::clustered_distances(3, 1e-300, 1.0), core::InputError);
+  const auto uniform = grid::clustered_distances(2, 2.0, 1.0);  // a first spacing past the total: uniform
+  EXPECT_DOUBLE_EQ(uniform.back(), 1.0);
+}
+
 TEST(Cartesian, ACentredCoreKeepsTheAxisSymmetric) {
   // A box 24 wide with the core [-1.1, 1.1] (the sphere's box with its walls 12 D away): with 51 points
   // the finest core that fits (15 cells, 17 and 18 beside it) puts no point on the axis and shifts the
