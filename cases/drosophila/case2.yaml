@@ -51,12 +51,14 @@ kinematics:
   phase_shift_cycles: 0.0       # this set already begins each cycle at the end of the upstroke (the
                                 # positional maximum, t/T = 0.999): the paper's 0.1-cycle shift is built in
   blend_cycles: 0.2             # the tanh transition to new parameters takes the first 0.2 T of a cycle
-  schedule:                     # paper Table 3, degrees: Case 2 adjusts cycles 6-9
-    - {cycles: [1, 5],  amplitude: 132.5, mean_positional: 8.0,  aspa: 50.0}
-    - {cycles: [6, 6],  amplitude: 137.5, mean_positional: 11.7, aspa: 62.0}
-    - {cycles: [7, 7],  amplitude: 144.0, mean_positional: 6.5,  aspa: 50.0}
-    - {cycles: [8, 8],  amplitude: 134.3, mean_positional: 7.6,  aspa: 47.0}
-    - {cycles: [9, 12], amplitude: 136.5, mean_positional: 8.0,  aspa: 47.0}
+  schedule:                     # degrees: Case 2 adjusts cycles 6-9 (paper Table 3). Its changes from the tethered row
+                                # (+5.0, +3.7, +12.0; +11.5, -1.5, 0; +1.8, -0.4, -3.0; +4.0, 0, -3.0) are added to the
+                                # CFD trim of tethered.yaml (163.31, 8.61, 49.16), the paper's row carrying 0.66 W here
+    - {cycles: [1, 5],  amplitude: 163.31, mean_positional: 8.61,  aspa: 49.16}
+    - {cycles: [6, 6],  amplitude: 168.31, mean_positional: 12.31, aspa: 61.16}
+    - {cycles: [7, 7],  amplitude: 174.81, mean_positional: 7.11,  aspa: 49.16}
+    - {cycles: [8, 8],  amplitude: 165.11, mean_positional: 8.21,  aspa: 46.16}
+    - {cycles: [9, 12], amplitude: 167.31, mean_positional: 8.61,  aspa: 46.16}
 
 time:
   steps_per_cycle: 400
@@ -76,7 +78,7 @@ dynamics:
   initial:
     position: [-3.872e-4, 0.0, -5.276e-4]  # m: the CM (flier.body_cm turned by the pitch), so that the body's reference
                                 # point sits at the global origin, 40 c_m above the background's lower face
-    pitch_deg: 50.0             # body angle: with ASPA 50 deg this makes the stroke plane horizontal
+    pitch_deg: 50.0             # body angle (paper): with the ASPA of 49.16 deg the stroke plane tilts 0.84 deg
 
 phases:                         # tethered until t/T = 5, then released (the paper's workflow)
   - {name: tethered, mode: tethered, until_cycle: 5}

@@ -50,8 +50,11 @@ kinematics:
   phase_shift_cycles: 0.0       # this set already begins each cycle at the end of the upstroke (the
                                 # positional maximum, t/T = 0.999): the paper's 0.1-cycle shift is built in
   blend_cycles: 0.2             # the tanh transition to new parameters takes the first 0.2 T of a cycle
-  schedule:                     # paper Table 3, degrees
-    - {cycles: [1, 5], amplitude: 132.5, mean_positional: 8.0, aspa: 50.0}
+  schedule:                     # degrees: the CFD trim of this fly on these grids (freeflight trim; docs/results.md,
+                                # "The CFD trim"): 0.99 W, pitch-balanced. The paper's Table 3 row (132.5, 8.0, 50.0)
+                                # carries 0.66 W here: --set 'kinematics.schedule[0]={cycles: [1, 5], amplitude: 132.5,
+                                # mean_positional: 8.0, aspa: 50.0}' runs it
+    - {cycles: [1, 5], amplitude: 163.31, mean_positional: 8.61, aspa: 49.16}
 
 time:
   steps_per_cycle: 400
@@ -71,7 +74,7 @@ dynamics:
   initial:
     position: [-3.872e-4, 0.0, -5.276e-4]  # m: the CM (flier.body_cm turned by the pitch), so that the body's reference
                                 # point sits at the global origin, 40 c_m above the background's lower face
-    pitch_deg: 50.0             # body angle: with ASPA 50 deg this makes the stroke plane horizontal
+    pitch_deg: 50.0             # body angle (paper): with the ASPA of 49.16 deg the stroke plane tilts 0.84 deg
 
 phases:
   - {name: tethered, mode: tethered, until_cycle: 5}

@@ -86,11 +86,13 @@ if $py "$src/scripts/control_volume.py" "$tmp"/sphere/snapshots/snapshot_*.h5 --
 line=$($py "$src/scripts/plot_paper.py" --case1 "$src/docs/results/case1.csv" --out "$tmp/paper/" 2>/dev/null | grep "^Case 1:")
 echo "$line" | grep -q "x = -0.009 c_m, z = -1.607 c_m, pitch change -20.66 deg" || fail "plot_paper from case1.csv: $line"
 [ -f "$tmp/paper/paper_fig6.png" ] && [ -f "$tmp/paper/paper_fig7.png" ] || fail "plot_paper: no Figs. 6-7 from case1.csv"
-# ... and a controlled run (the hover controller on the model, cycles 6-8): its decisions as paper_control.png.
+# ... and a controlled run (the hover controller on the model, cycles 6-8): its decisions as paper_control.png. From the
+# shipped CFD trim row (163.31 deg, where the model lifts 1.77 W) the first decision is cut to the stroke's forward
+# bound of 80 deg (control.stroke_extremes_deg): 7.35 + 145.31 / 2.
 "$bin" "$src/cases/drosophila/case1.yaml" --output "$tmp/qsc" --quiet --set dynamics.aerodynamics=quasi_steady \
   --set control.mode=lqr --set 'phases=[{name: tethered, mode: tethered, until_cycle: 5}, {name: free, mode: free, until_cycle: 8}]' >/dev/null
 ctl=$($py "$src/scripts/plot_paper.py" --controlled "$tmp/qsc" --out "$tmp/paperc/" 2>/dev/null)
-grep -q "^control: cycle 6: \[127.50, 7.68, 46.78\] deg (limited)" <<<"$ctl" || fail "plot_paper --controlled: $ctl"
+grep -q "^control: cycle 6: \[145.31, 7.35, 46.83\] deg (limited)" <<<"$ctl" || fail "plot_paper --controlled: $ctl"
 [ -f "$tmp/paperc/paper_control.png" ] && [ -f "$tmp/paperc/paper_controlled.csv" ] || fail "plot_paper: no control figure or series"
 if $py "$src/scripts/plot_paper.py" --case1 "$src/README.md" --out "$tmp/paper/" 2>/dev/null; then fail "plot_paper: README as a series"; fi
 # plot_validation.py sphere_wake on a made-up shedding wake (C_L 0.069 + 0.015 sin(2 pi 0.137 t), C_D 0.656,

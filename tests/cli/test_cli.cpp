@@ -50,6 +50,9 @@ const std::string kCoarseFly =
     " -q --set output.snapshots.every_steps=0 --set 'grid.blocks[0].dims=[25,30,21]' --set 'grid.blocks[1].dims=[17,17,7]'"
     " --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]'";
 
+// Table 3's tethered row in place of the shipped CFD trim's (163.31, 8.61, 49.16 deg), for the measurements made on it.
+const std::string kPaperRow = " --set 'kinematics.schedule[0]={cycles: [1, 5], amplitude: 132.5, mean_positional: 8.0, aspa: 50.0}'";
+
 bool contains(const Result& r, const std::string& text) { return r.output.find(text) != std::string::npos; }
 
 }  // namespace
@@ -128,11 +131,19 @@ TEST(Cli, NegativeViscosityExits2NamingTheKey) {
 
 TEST(Cli, DryRunPrintsTable2QuantitiesAndWritesTheResolvedCase) {
   const fs::path out = scratch("dry_run");
+  // Table 2's u_ref, Re and k are those of Table 3's tethered amplitude (132.5 deg); the shipped case flies the
+  // CFD trim's 163.31 deg.
+  const Result paper = run(kTethered + " --dry-run --set kinematics.schedule[0].amplitude=132.5 --output " +
+                           (out / "paper").string());
+  ASSERT_EQ(paper.code, 0) << paper.output;
+  EXPECT_TRUE(contains(paper, "u_ref = 2*Phi*R*f = 2.41 m/s")) << paper.output;
+  EXPECT_TRUE(contains(paper, "Re = c_m*u_ref/nu = 129")) << paper.output;
+  EXPECT_TRUE(contains(paper, "k = pi*f*c_m/u_ref = 0.23")) << paper.output;
   const Result r = run(kTethered + " --dry-run --output " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(contains(r, "u_ref = 2*Phi*R*f = 2.41 m/s")) << r.output;
-  EXPECT_TRUE(contains(r, "Re = c_m*u_ref/nu = 129")) << r.output;
-  EXPECT_TRUE(contains(r, "k = pi*f*c_m/u_ref = 0.23")) << r.output;
+  EXPECT_TRUE(contains(r, "u_ref = 2*Phi*R*f = 2.97 m/s (2.97012; Phi = 163.31 deg of cycle 1)")) << r.output;
+  EXPECT_TRUE(contains(r, "Re = c_m*u_ref/nu = 158")) << r.output;
+  EXPECT_TRUE(contains(r, "k = pi*f*c_m/u_ref = 0.18")) << r.output;
   EXPECT_TRUE(contains(r, "memory estimate:")) << r.output;
   ASSERT_TRUE(fs::exists(out / "case.resolved.yaml"));
   const std::string resolved = slurp(out / "case.resolved.yaml");
@@ -374,9 +385,9 @@ TEST(Cli, KinematicsExportCoversTheSchedule) {
   const Csv c = read_csv(out / "kinematics.csv");
   ASSERT_EQ(c.rows.size(), 1201u);  // 12 cycles of 100 samples, and the end point
   EXPECT_NEAR(c.at(1200, "t_over_T"), 12.0, 1e-12);
-  EXPECT_NEAR(c.at(250, "aspa_deg"), 50.0, 1e-9);   // cycle 3
-  EXPECT_NEAR(c.at(550, "aspa_deg"), 62.0, 1e-6);   // cycle 6, mid-cycle
-  EXPECT_NEAR(c.at(950, "amplitude_deg"), 136.5, 1e-6);
+  EXPECT_NEAR(c.at(250, "aspa_deg"), 49.16, 1e-9);   // cycle 3: the trim's
+  EXPECT_NEAR(c.at(550, "aspa_deg"), 61.16, 1e-6);   // cycle 6, mid-cycle: the trim's + 12 (Table 3)
+  EXPECT_NEAR(c.at(950, "amplitude_deg"), 167.31, 1e-6);  // cycle 10: + 4.0
   // The left wing's angles come from its own frame (the pose's mirror image, taken apart again), the
   // right's from the schedule: they agree where the frames are right.
   for (std::size_t i = 0; i < c.rows.size(); i += 37) {
@@ -571,7 +582,8 @@ TEST(Cli, TheFlierRunReportsHowCloseTheWingsCameToTheBody) {
   const Result shipped = run(fly + " --output " + (out / "shipped").string());
   ASSERT_EQ(shipped.code, 0) << shipped.output;
   const std::string log = slurp(out / "shipped" / "freeflight.log");
-  EXPECT_NE(log.find("junction: the walls of 'body' and 'right_wing' came within 0.29"), std::string::npos) << log;
+  // 0.2686 c_m at the shipped amplitude (163.31 deg), 0.2931 at Table 3's 132.5, on these coarse grids at step 1.
+  EXPECT_NE(log.find("junction: the walls of 'body' and 'right_wing' came within 0.26"), std::string::npos) << log;
   EXPECT_NE(log.find("no wall node inside the other solid"), std::string::npos);
   EXPECT_EQ(log.find("lie inside the other's solid"), std::string::npos);
   const Result inward = run(fly + " --set 'flier.hinge=[-1.729e-4, -1.5e-4, 2.8405e-4]' --output " + (out / "inward").string());
@@ -581,7 +593,8 @@ TEST(Cli, TheFlierRunReportsHowCloseTheWingsCameToTheBody) {
   EXPECT_NE(slurp(out / "inward" / "freeflight.log").find("the walls cross"), std::string::npos);
 }
 
-// flow.wall_block_subiterations: the coarse fly's first two steps from rest reach the same tolerance in
+// flow.wall_block_subiterations: the coarse fly's first two steps from rest on Table 3's tethered row (on the trim's
+// larger stroke both take about 1030 and the residual rule's F_z parts by 4%) reach the same tolerance in
 // about half the system sub-iterations with 3 (measured 75 with 1 and 31 with 3 over both steps; before the
 // set-up of 25 Dec 2026, docs/results.md: 218 + 901 and 185 + 340). With the default
 // mass-correction rule the converged state depends on the iteration's path (measured: F_x, F_z within
@@ -590,7 +603,7 @@ TEST(Cli, TheFlierRunReportsHowCloseTheWingsCameToTheBody) {
 // docs/method.md, "The fly's step".
 TEST(Cli, WallBlockSubiterationsConvergeTheFlyInFewerSystemSubiterations) {
   const fs::path out = scratch("wall_block");
-  const std::string fly = kTethered + kCoarseFly +
+  const std::string fly = kTethered + kCoarseFly + kPaperRow +
                           " --set time.steps=2 --set flow.max_subiterations=2000 --set flow.residual_drop=1e-6 "
                           "--set flow.divergence_tolerance=1e-4";
   double subits[2][2] = {}, F[2][2][3] = {};
@@ -708,7 +721,7 @@ TEST(Cli, TheCfdTrimStartsAtTheModelsTrimAndContinuesAnInterruptedTrimExactly) {
   EXPECT_EQ(fs::last_write_time(split / "cfd_eval_02" / "timeseries.csv"), stamp);
   // An amplitude beyond kinematics.trim.max_amplitude_deg stops the trim (exit 3) saying what asked for it:
   // the start (the model's trim, 115.6 deg at 8 steps a cycle), or on this grid the step after evaluation 2
-  // (505 deg: Broyden on the coarse grid's forces is lost by then).
+  // (476 deg from the shipped trim row, 505 from Table 3's: Broyden on the coarse grid's forces is lost by then).
   const Result start = run("trim " + coarse + " --set kinematics.trim.max_amplitude_deg=110 --output " +
                            scratch("trim_cfd_start").string());
   EXPECT_EQ(start.code, 3) << start.output;
@@ -716,7 +729,10 @@ TEST(Cli, TheCfdTrimStartsAtTheModelsTrimAndContinuesAnInterruptedTrimExactly) {
   const Result wide = run("trim " + coarse + " --set kinematics.trim.cfd_max_iterations=3 --output " +
                           scratch("trim_cfd_wide").string());
   EXPECT_EQ(wide.code, 3) << wide.output;
-  EXPECT_TRUE(contains(wide, "the step after evaluation 2 asks for an amplitude of 505.")) << wide.output;
+  const std::string asks = "the step after evaluation 2 asks for an amplitude of ";
+  const std::size_t at = wide.output.find(asks);
+  ASSERT_NE(at, std::string::npos) << wide.output;
+  EXPECT_GT(std::stod(wide.output.substr(at + asks.size())), 180.0) << wide.output;
   EXPECT_TRUE(contains(wide, "beyond kinematics.trim.max_amplitude_deg = 180")) << wide.output;
   // Another trim's table in the folder is refused, naming it.
   const Result other = run("trim " + coarse + " --set dynamics.initial.pitch_deg=45 --output " + split.string());

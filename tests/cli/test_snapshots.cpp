@@ -304,9 +304,12 @@ TEST(Snapshots, QuasiSteadyFlierRunsThePapersWorkflowAndRestartsBitwise) {
   ASSERT_EQ(rows.size(), 2801u);
   double fz = 0.0;
   for (std::size_t n = 1601; n <= 2000; ++n) fz += rows[n][21] / 400.0;  // cycle 5, column Fz
-  // The paper chose its kinematics for hover: the model with the body fixed carries the weight within 25%
-  // (measured 1.211 W; 0.997 W with the body oscillating on 15.5% wings, docs/results.md "The set-up").
-  EXPECT_NEAR(fz / (0.96e-6 * 9.80665), 1.0, 0.25);
+  // The shipped row is the CFD trim's (163.31 deg; the CFD carries 0.99 W there), on which the model, scaled back by
+  // the amplitude squared, carries what it does on the paper's row 132.5 deg with the body fixed: 1.211 W
+  // (docs/results.md, "The set-up"). Measured 1.768 W here, 0.961 of the squared law (rotation and added mass do
+  // not scale with the amplitude squared).
+  const double squared = (163.31 / 132.5) * (163.31 / 132.5);
+  EXPECT_NEAR(fz / (0.96e-6 * 9.80665) / squared, 1.211, 0.08);
   EXPECT_EQ(rows[2000][5], rows[0][5]);  // Z held while tethered
   EXPECT_NE(rows[2800][5], rows[0][5]);
 }
@@ -521,8 +524,9 @@ TEST(Snapshots, TheBackgroundFollowsAFreeFlierAcrossSeveralCellsAndRestartsBitwi
   }
   EXPECT_GE(shifts, 2) << log;
   std::string dump;
-  ASSERT_EQ(run("h5dump -d /blocks/background/x -s 0,0,0 -c 1,1,1 " + snap(full, 12), dump), 0) << dump;
-  EXPECT_NEAR(std::stod(dump.substr(dump.find("(0,0,0):") + 8)), -30.0 + offset, 1e-9) << dump;
+  ASSERT_EQ(run("h5dump -m %.17g -d /blocks/background/x -s 0,0,0 -c 1,1,1 " + snap(full, 12), dump), 0) << dump;
+  EXPECT_NEAR(std::stod(dump.substr(dump.find("(0,0,0):") + 8)), -30.0 + shifts * h, 1e-9) << dump;  // whole cells
+  EXPECT_NEAR(offset, shifts * h, 1e-4);  // as logged (6 digits)
 
   ASSERT_EQ(run(bin() + " " + c + " --output " + split.string() + " --restart " + snap(full, 4), log), 0) << log;
   EXPECT_EQ(h5diff(snap(full, 12), snap(split, 12), "/blocks"), 0);

@@ -3,6 +3,7 @@
 // stroke (the premise of docs/overset.md's junction study; measured there from the runs' snapshots).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -32,14 +33,19 @@ TEST(Junction, TwoSpheresComeAsCloseAsTheirWallsWithinAWallCell) {
   EXPECT_LT(app::closest_approach(xa, {Vec3(0.0, 0.0, 0.0)}), 1.0 + 1e-12);  // a single node: its distance
 }
 
-// The shipped wings (33 x 35 x 13 grids, the hinge of tethered.yaml) over the tethered stroke: their
-// walls come no closer to the body's wall than 0.2 c_m (wall nodes; 0.227 c_m at t/T = 4.56 from the
-// snapshots of the tethered run, docs/overset.md), no wall node enters the other solid, and the two
-// wings stay apart. The background is coarsened: it does not move and holds no wall.
-TEST(Junction, TheShippedWingRootsStayClearOfTheBodyThroughTheStroke) {
+namespace {
+struct Approach {
+  double body_gap, body_phase, wing_gap;  // closest body-wing walls [c_m] and t/T mod 1 there; wing-wing [c_m]
+};
+
+// The shipped wings (33 x 35 x 13 grids, the hinge of tethered.yaml) over tethered cycle 5 at 40 phases with the
+// given overrides: the closest approaches of their walls, checking on the way that no wall node enters another
+// solid. The background is coarsened: it does not move and holds no wall.
+Approach stroke_approach(const std::vector<std::string>& sets) {
   const std::string file = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/drosophila/tethered.yaml";
-  const config::CaseConfig c = config::load_case(config::read_case_file(file),
-                                                 {config::parse_override("grid.blocks[0].dims=[25,30,21]")});
+  std::vector<config::Override> o{config::parse_override("grid.blocks[0].dims=[25,30,21]")};
+  for (const auto& s : sets) o.push_back(config::parse_override(s));
+  const config::CaseConfig c = config::load_case(config::read_case_file(file), o);
   const config::Derived d = config::derive(c);
   const auto made = app::build_grids(c, d, "");
   app::FlowSystem f(c, made, app::flow_params(*c.flow, d.reynolds));
@@ -51,7 +57,7 @@ TEST(Junction, TheShippedWingRootsStayClearOfTheBodyThroughTheStroke) {
   const dynamics::RigidBody body = app::make_rigid_body(c);
   const dynamics::RigidState s = app::make_initial_state(c, body);
   app::JunctionWatch watch(f);
-  ASSERT_EQ(watch.pairs().size(), 3u);  // body-right, body-left, right-left
+  EXPECT_EQ(watch.pairs().size(), 3u);  // body-right, body-left, right-left
   constexpr int kPhases = 40;
   for (int m = 0; m < kPhases; ++m) {
     const double t = (4.0 + m / double(kPhases)) * d.period;
@@ -59,18 +65,40 @@ TEST(Junction, TheShippedWingRootsStayClearOfTheBodyThroughTheStroke) {
     f.moved("in the test");
     watch.record(f, m, t / d.period);
   }
+  Approach a{1e30, 0.0, 1e30};
   for (const auto& p : watch.pairs()) {
     EXPECT_EQ(p.inside, 0) << p.a << " " << p.b;
     if (f.block(p.a).name() == "body") {
-      EXPECT_GT(p.closest, 0.20) << f.block(p.b).name();
-      EXPECT_LT(p.closest, 0.25) << f.block(p.b).name();
-      EXPECT_NEAR(std::fmod(p.t_over_T, 1.0), 0.56, 0.05);  // where the snapshots put it
+      if (p.closest < a.body_gap) a.body_gap = p.closest, a.body_phase = std::fmod(p.t_over_T, 1.0);
     } else {
-      EXPECT_GT(p.closest, 1.0);  // the wings do not clap
+      a.wing_gap = std::min(a.wing_gap, p.closest);
     }
   }
   const auto lines = watch.report(f);
-  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines.size(), 3u);
   for (const auto& l : lines) std::printf("%s\n", l.c_str());
-  EXPECT_NE(lines[0].find("no wall node inside the other solid"), std::string::npos) << lines[0];
+  if (!lines.empty()) {
+    EXPECT_NE(lines[0].find("no wall node inside the other solid"), std::string::npos) << lines[0];
+  }
+  return a;
+}
+}  // namespace
+
+// On the paper's Table 3 row the wing walls come no closer to the body's than 0.2 c_m (wall nodes; 0.227 c_m at
+// t/T = 4.56 from the snapshots of the tethered run, docs/overset.md) and the wings stay more than a chord apart.
+// On the shipped row (the CFD trim, 163.31 deg of amplitude) the stroke reaches further: 0.191 c_m from the body
+// at the same phase and 0.524 c_m between the wings at the reversal that begins the cycle (1.14 on the paper's row), measured here; still no wall inside.
+TEST(Junction, TheShippedWingRootsStayClearOfTheBodyThroughTheStroke) {
+  const Approach paper =
+      stroke_approach({"kinematics.schedule[0]={cycles: [1, 5], amplitude: 132.5, mean_positional: 8.0, aspa: 50.0}"});
+  EXPECT_GT(paper.body_gap, 0.20);
+  EXPECT_LT(paper.body_gap, 0.25);
+  EXPECT_NEAR(paper.body_phase, 0.56, 0.05);  // where the snapshots put it
+  EXPECT_GT(paper.wing_gap, 1.0);             // the wings do not clap
+  const Approach trim = stroke_approach({});
+  EXPECT_GT(trim.body_gap, 0.17);
+  EXPECT_LT(trim.body_gap, paper.body_gap);  // the larger stroke comes closer
+  EXPECT_NEAR(trim.body_phase, 0.56, 0.05);
+  EXPECT_GT(trim.wing_gap, 0.45);
+  EXPECT_LT(trim.wing_gap, paper.wing_gap);
 }

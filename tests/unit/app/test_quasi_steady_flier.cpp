@@ -45,10 +45,11 @@ dynamics::Wrench cycle_mean(const config::CaseConfig& c) {
 }  // namespace
 
 TEST(QuasiSteadyFlier, VerticalForceScalesWithTheAmplitudeSquared) {
-  const double f0 = cycle_mean(shipped({})).F_G.z();
-  for (double phi : {127.5, 137.5}) {
+  const auto base = shipped({});
+  const double f0 = cycle_mean(base).F_G.z(), phi0 = base.kinematics->schedule.front().amplitude;
+  for (double phi : {phi0 - 5.0, phi0 + 5.0}) {
     const auto c = shipped({"kinematics.schedule[0].amplitude=" + std::to_string(phi)});
-    const double ratio = cycle_mean(c).F_G.z() / f0, expected = (phi / 132.5) * (phi / 132.5);
+    const double ratio = cycle_mean(c).F_G.z() / f0, expected = (phi / phi0) * (phi / phi0);
     EXPECT_NEAR(ratio / expected, 1.0, 0.05) << phi;
   }
 }
@@ -61,11 +62,13 @@ TEST(QuasiSteadyFlier, SymmetricWingsGiveNoLateralForceOrTorque) {
 }
 
 TEST(QuasiSteadyFlier, TheCycleMeanLiftIsAboutTheWeight) {
-  // Translational force alone, in the horizontal stroke plane of the shipped case. The paper chose its
+  // Translational force alone, in the horizontal stroke plane of the shipped case at the paper's Table 3 row (the
+  // shipped row is the CFD trim's, whose larger amplitude carries about 1.5 W on this model). The paper chose its
   // kinematics for hover; a separate estimate (1/2 rho C_L U^2 over the planform's strips with U = r
   // dphi/dt of the scaled positional angle, alpha = 90 deg - |feathering|, the elevation left out) gives
   // 0.96 W. The model (0.89 W measured) must carry the weight within 20%.
-  const auto c = shipped({"dynamics.quasi_steady.rotational=false", "dynamics.quasi_steady.added_mass=false"});
+  const auto c = shipped({"dynamics.quasi_steady.rotational=false", "dynamics.quasi_steady.added_mass=false",
+                          "kinematics.schedule[0]={cycles: [1, 5], amplitude: 132.5, mean_positional: 8.0, aspa: 50.0}"});
   const double weight = c.flier->mass * c.flier->gravity;
   const double fz = cycle_mean(c).F_G.z();
   // The paper's kinematics were chosen for hover; the Robofly coefficients carry it within 20%.

@@ -12,6 +12,9 @@ namespace fs = std::filesystem;
 
 namespace {
 const fs::path kCases = fs::path(FREEFLIGHT_SOURCE_DIR) / "cases";
+// The CFD trim of the shipped tethered fly (docs/results.md, "The CFD trim"): amplitude, mean positional angle,
+// ASPA [deg], shipped in the three cases in place of Table 3's tethered row.
+constexpr double kTrim[3] = {163.31, 8.61, 49.16};
 
 config::CaseConfig load_file(const fs::path& p, const std::vector<std::string>& sets = {}) {
   std::vector<config::Override> o;
@@ -65,18 +68,19 @@ TEST(ShippedCases, DrosophilaMatchesThePaperTables) {
     EXPECT_EQ(*b[1].dims, body);
     EXPECT_EQ(*b[2].dims, wing);
     EXPECT_EQ(*b[3].dims, wing);
-    // Tethered phase: cycles 1-5 at Phi = 132.5, mean 8.0, ASPA 50 (Table 3).
+    // Tethered phase: cycles 1-5 (Table 3) at the CFD trim in place of Table 3's 132.5, 8.0, 50.
     EXPECT_EQ(c.phases.front().mode, "tethered");
     EXPECT_EQ(c.phases.front().until_cycle, 5);
     const auto& row = c.kinematics->schedule.front();
     EXPECT_EQ(row.cycles[0], 1);
-    EXPECT_DOUBLE_EQ(row.amplitude, 132.5);
-    EXPECT_DOUBLE_EQ(row.mean_positional, 8.0);
-    EXPECT_DOUBLE_EQ(row.aspa, 50.0);
+    EXPECT_DOUBLE_EQ(row.amplitude, kTrim[0]);
+    EXPECT_DOUBLE_EQ(row.mean_positional, kTrim[1]);
+    EXPECT_DOUBLE_EQ(row.aspa, kTrim[2]);
   }
 }
 
-TEST(ShippedCases, Case2ScheduleIsTable3) {
+// Case 2 is Table 3's changes from its tethered row, added to the CFD trim.
+TEST(ShippedCases, Case2ScheduleIsTable3AboutTheTrim) {
   const auto c = load_file(kCases / "drosophila" / "case2.yaml");
   struct Row {
     int first, last;
@@ -89,13 +93,52 @@ TEST(ShippedCases, Case2ScheduleIsTable3) {
   for (std::size_t i = 0; i < 5; ++i) {
     EXPECT_EQ(s[i].cycles[0], table3[i].first);
     EXPECT_EQ(s[i].cycles[1], table3[i].last);
-    EXPECT_DOUBLE_EQ(s[i].amplitude, table3[i].amplitude);
-    EXPECT_DOUBLE_EQ(s[i].mean_positional, table3[i].mean);
-    EXPECT_DOUBLE_EQ(s[i].aspa, table3[i].aspa);
+    EXPECT_NEAR(s[i].amplitude, kTrim[0] + table3[i].amplitude - table3[0].amplitude, 1e-9);
+    EXPECT_NEAR(s[i].mean_positional, kTrim[1] + table3[i].mean - table3[0].mean, 1e-9);
+    EXPECT_NEAR(s[i].aspa, kTrim[2] + table3[i].aspa - table3[0].aspa, 1e-9);
   }
   ASSERT_EQ(c.phases.size(), 2u);
   EXPECT_EQ(c.phases[1].mode, "free");
   EXPECT_EQ(c.phases[1].until_cycle, 12);
+}
+
+// A body-fitted block of 2 points in k (the wall and the outer boundary, nothing between) is refused naming the key;
+// it had looped for ever in the wall-normal distribution, even in --dry-run (issue 43 item 1).
+TEST(ShippedCases, ABodyFittedBlockNeedsThreePointsInK) {
+  for (const auto& [file, block] : {std::pair{"drosophila/tethered.yaml", 1}, {"drosophila/tethered.yaml", 2},
+                                    {"validation/sphere_re100_coarse.yaml", 1}}) {
+    SCOPED_TRACE(file);
+    const std::string set = "grid.blocks[" + std::to_string(block) + "].dims=[33,35,2]";
+    const std::string e = [&] {
+      try {
+        load_file(kCases / file, {set});
+      } catch (const std::exception& x) {
+        return std::string(x.what());
+      }
+      return std::string();
+    }();
+    EXPECT_NE(e.find("a body-fitted block needs at least 3 points in k"), std::string::npos) << e;
+    EXPECT_NE(e.find("grid.blocks[" + std::to_string(block) + "].dims"), std::string::npos) << e;
+  }
+}
+
+// An integer key beyond 32 bits is refused, not wrapped (issue 43 item 4: 2147483648 had become -2147483648
+// sub-iterations, a frozen flow and exit 0; 4294967297 a cap of 1); the largest 32-bit value is accepted.
+TEST(ShippedCases, IntegersBeyond32BitsAreRefusedNotWrapped) {
+  const fs::path tethered = kCases / "drosophila" / "tethered.yaml";
+  for (const char* v : {"2147483648", "4294967297", "9223372036854775807"}) {
+    const std::string e = [&] {
+      try {
+        load_file(tethered, {std::string("flow.max_subiterations=") + v});
+      } catch (const std::exception& x) {
+        return std::string(x.what());
+      }
+      return std::string();
+    }();
+    EXPECT_NE(e.find(std::string("flow.max_subiterations = ") + v + ": must be in [1, 2147483647]"), std::string::npos)
+        << e;
+  }
+  EXPECT_EQ(load_file(tethered, {"flow.max_subiterations=2147483647"}).flow->max_subiterations, 2147483647);
 }
 
 TEST(ShippedCases, ScheduleMustCoverThePhases) {

@@ -11,14 +11,18 @@
 using namespace freeflight;
 
 namespace {
-config::CaseConfig tethered() {
+// The shipped tethered case; `paper_row` puts Table 3's tethered amplitude (132.5 deg) back in place of the CFD
+// trim's (163.31), on which Table 2's u_ref, Re and k are based.
+config::CaseConfig tethered(bool paper_row = false) {
   const auto p = std::filesystem::path(FREEFLIGHT_SOURCE_DIR) / "cases" / "drosophila" / "tethered.yaml";
-  return config::load_case(config::read_case_file(p.string()), {});
+  std::vector<config::Override> o;
+  if (paper_row) o.push_back(config::parse_override("kinematics.schedule[0].amplitude=132.5"));
+  return config::load_case(config::read_case_file(p.string()), o);
 }
 }  // namespace
 
 TEST(Derived, PaperTable2ReferenceValues) {
-  const auto d = config::derive(tethered());
+  const auto d = config::derive(tethered(true));
   // The paper prints u_ref = 2.41 m/s, Re = 129, k = 0.23.
   EXPECT_NEAR(d.u_ref, 2.41, 0.005);
   EXPECT_EQ(std::lround(d.reynolds), 129);
@@ -29,6 +33,11 @@ TEST(Derived, PaperTable2ReferenceValues) {
   EXPECT_NEAR(d.u_ref, u, 1e-12 * u);
   EXPECT_NEAR(d.reynolds, 0.8e-3 * u / 1.5e-5, 1e-9);
   EXPECT_NEAR(d.reduced_frequency, std::numbers::pi * 218.0 * 0.8e-3 / u, 1e-12);
+  // The shipped amplitude, the CFD trim's, by the same definitions.
+  const auto shipped = config::derive(tethered());
+  const double u_trim = 2.0 * (163.31 * std::numbers::pi / 180.0) * 2.39e-3 * 218.0;
+  EXPECT_NEAR(shipped.u_ref, u_trim, 1e-12 * u_trim);
+  EXPECT_NEAR(shipped.reynolds, 0.8e-3 * u_trim / 1.5e-5, 1e-9);
 }
 
 TEST(Derived, NonDimensionalMassPropertiesAndTime) {
