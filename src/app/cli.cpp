@@ -76,7 +76,8 @@ std::optional<int> parse_cli(int argc, char** argv, CliOptions& o) {
                "OUTPUT/case.resolved.yaml, and exit");
   cli.add_option("--restart", o.restart, "Continue from an HDF5 snapshot")->type_name("FILE")->check(restart_file);
   cli.add_flag("--restart-any-case", o.restart_any_case,
-               "Continue from a snapshot whose case had another fluid, flier or grid (refused without it; logged)");
+               "Continue from a snapshot whose case had another fluid, flier or grid (refused without it; logged)")
+      ->needs("--restart");
   cli.add_flag("--restart-interpolate", o.restart_interpolate,
                "Continue from a snapshot of other grids (point counts, extents, blocks) or another time step: its "
                "flow interpolated onto this case's grids, the first step BDF1; other grid keys are then allowed "

@@ -441,6 +441,12 @@ CaseConfig load_case(const CaseSource& source, const std::vector<Override>& over
       diagnostics.error_at("--set " + o.text, fmt::format("the value '{}' is not valid YAML: {}", o.value, e.msg));
       continue;
     }
+    if (second_document_line(o.value) != 0) {
+      diagnostics.error_at("--set " + o.text, fmt::format("the value '{}' holds a second YAML document ('---'): a "
+                                                          "value is one document",
+                                                          o.value));
+      continue;
+    }
     const auto parts = split_path(o.path);
     if (const std::string bad = apply_override(root, parts, value); !bad.empty()) {
       diagnostics.error_at("--set " + o.text, bad);

@@ -99,6 +99,10 @@ void check_time(const CaseConfig& c, Diagnostics& d) {
   const std::string& type = c.case_.type;
   if (t.mode == "steady") {
     if (type != "flow") d.error("time.mode", fmt::format("time.mode 'steady' is only for 'flow' cases, not '{}'", type));
+    if (t.dt) {
+      d.error("time.dt", "time.dt is for unsteady runs: a steady run iterates in pseudo-time to "
+                         "flow.steady_tolerance; remove time.dt or set time.mode: unsteady");
+    }
     return;
   }
   if (type == "flier") {

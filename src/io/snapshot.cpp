@@ -361,7 +361,8 @@ std::string verify_snapshot(const std::string& path) {
   namespace fs = std::filesystem;
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return "no such file";
+  if (!fs::exists(path, ec)) return "no such file";
+  if (!fs::is_regular_file(path, ec)) return "not a regular file (a snapshot is an HDF5 file)";
   if (fs::file_size(path, ec) == 0) return "the file is empty";
   if (H5Fis_hdf5(path.c_str()) <= 0) return "not an HDF5 file (or its superblock is damaged)";
   const hid_t fapl = access_list(false);

@@ -106,6 +106,30 @@ TEST(Cli, WhatIsNotACaseFileExits2WithAMessage) {
   }
 }
 
+// Misused options and values, each with its exit code and a message that says what is wrong (issue 43 item 9): a
+// restart from what is not a file (exit 4, as for a damaged snapshot; /dev/null had been "no such file"),
+// --restart-any-case alone, a --set value of two YAML documents (it had been cut to the first), and time.dt in a
+// steady case (it had been ignored): exit 2.
+TEST(Cli, MisusedOptionsExitSayingWhatIsWrong) {
+  const std::string cavity = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/validation/cavity.yaml";
+  const fs::path out = scratch("misused");
+  const struct {
+    std::string args, message;
+    int code;
+  } cases[] = {
+      {" --restart /dev/null", "--restart /dev/null: not a regular file (a snapshot is an HDF5 file)", 4},
+      {" --restart " + (out / "none.h5").string(), "no such file", 4},
+      {" --restart-any-case --dry-run", "--restart-any-case requires --restart", 2},
+      {" --dry-run --set 'flow.beta=1\n---\n2'", "holds a second YAML document", 2},
+      {" --dry-run --set time.dt=0.01", "time.dt is for unsteady runs", 2},
+  };
+  for (const auto& c : cases) {
+    const Result r = run(cavity + c.args + " --output " + (out / "run").string());
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.output;
+    EXPECT_TRUE(contains(r, c.message)) << c.args << "\n" << r.output;
+  }
+}
+
 TEST(Cli, MisspeltKeyExits2WithLocationPathAndSuggestion) {
   const fs::path dir = scratch("misspelt");
   std::string text = slurp(kTethered);
