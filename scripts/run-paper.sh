@@ -42,7 +42,12 @@ if [ "$coarse" = 1 ]; then
          --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]' --set 'grid.blocks[3].dims=[17,19,9]')
 fi
 snap() { printf '%s/snapshots/snapshot_%08d.h5' "$1" "$2"; }
-newest() { ls "$1"/snapshots/snapshot_*.h5 2>/dev/null | sort | tail -n 1 || true; }
+# A stage's newest snapshot: the last entry of its snapshots/index.csv (the run's own, in step order).
+newest() {
+  local f
+  f=$(awk -F, '$1 ~ /^[0-9]+$/ { f = $3 } END { if (f != "") print f }' "$1/snapshots/index.csv" 2>/dev/null || true)
+  [ -n "$f" ] && echo "$1/snapshots/$f" || true
+}
 
 # stage NAME CASE LAST_STEP [START_SNAPSHOT]: run or continue one stage into $out/NAME.
 stage() {

@@ -25,7 +25,10 @@ freeflight=${FREEFLIGHT:-$root/build/bin/freeflight}
 [ -x "$freeflight" ] || { echo "run.sbatch: no freeflight executable at $freeflight (set FREEFLIGHT or FREEFLIGHT_ROOT)" >&2; exit 2; }
 launcher=${FREEFLIGHT_LAUNCHER-srun}  # set but empty: run freeflight directly
 restart=()
-newest=$(ls -1 "$out"/snapshots/snapshot_*.h5 2>/dev/null | sort | tail -n 1 || true)
+# The newest snapshot is the index's last entry (snapshots/index.csv lists this run's own, in step order; a file
+# an older run left beside them is not in it).
+newest=$(awk -F, '$1 ~ /^[0-9]+$/ { f = $3 } END { if (f != "") print f }' "$out/snapshots/index.csv" 2>/dev/null || true)
+[ -n "$newest" ] && newest=$out/snapshots/$newest
 args=()
 if [ -n "$newest" ]; then
   # The run's own newest snapshot replaces a --restart given for its first job (a tethered snapshot).

@@ -3,6 +3,7 @@
 #include "freeflight/app/modes.hpp"
 #include "freeflight/app/trim.hpp"
 #include "freeflight/app/run_kinds.hpp"
+#include "freeflight/app/snapshots.hpp"
 #include "freeflight/app/time_loop.hpp"
 #include "freeflight/app/wall_time.hpp"
 #include "freeflight/config/options.hpp"
@@ -20,6 +21,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "freeflight/config/derived.hpp"
@@ -98,6 +100,48 @@ std::string memory_shortfall(const config::Derived& d) {
                      available / GiB);
 }
 
+/// Whether `name`, at the top of an output folder, is a file freeflight writes there.
+bool written_by_a_run(const std::string& name) {
+  static const std::set<std::string> files = {
+      "case.resolved.yaml", "freeflight.log", "timeseries.csv", "forces.csv", "flow_history.csv", "probes.csv",
+      "control.csv", "trim.csv", "trim_cfd.csv", "modes.csv", "modes_open_loop.csv", "kinematics.csv", "grid.h5",
+      "grid.xmf", "grid.xyz", "snapshots.xmf"};
+  return files.count(name) > 0;
+}
+
+/// Removes, by name, what a run wrote into `dir`: the files of written_by_a_run, snapshots/ (its snapshot_N.h5
+/// and .xmf, index.csv, half-written *.tmp), lines/*.csv and the CFD trim's cfd_eval_NN/ folders (each a run
+/// folder); a folder is removed when nothing else is left in it. A user's own files stay. Returns the files removed.
+int remove_run_files(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  int removed = 0;
+  auto remove_if = [&](const fs::path& p, bool ours) {
+    if (ours && fs::remove(p, ec)) ++removed;
+  };
+  auto numbered = [](const std::string& s, std::size_t from, std::size_t n) {
+    return s.size() >= from + n && s.substr(from, n).find_first_not_of("0123456789") == std::string::npos;
+  };
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file(ec)) {
+      remove_if(e.path(), written_by_a_run(name) || name.ends_with(".tmp"));
+    } else if (e.is_directory(ec) && (name == "snapshots" || name == "lines")) {
+      for (const auto& f : fs::directory_iterator(e.path(), ec)) {
+        const std::string n = f.path().filename().string();
+        const bool ours = name == "lines" ? n.ends_with(".csv")
+                                          : is_snapshot_name(n) || n == "index.csv" || n.find(".tmp") != std::string::npos;
+        remove_if(f.path(), f.is_regular_file(ec) && ours);
+      }
+      if (fs::is_empty(e.path(), ec)) fs::remove(e.path(), ec);
+    } else if (e.is_directory(ec) && name.size() == 11 && name.rfind("cfd_eval_", 0) == 0 && numbered(name, 9, 2)) {
+      removed += remove_run_files(e.path());
+      if (fs::is_empty(e.path(), ec)) fs::remove(e.path(), ec);
+    }
+  }
+  return removed;
+}
+
 /// The output folder may hold this case's earlier run (continued or rerun) but not another case's: its
 /// snapshots and time series would mix. With --overwrite the other run's files go first (not in a dry
 /// run, and never the snapshot this run restarts from). Returns false for a dry run that must leave the
@@ -131,14 +175,9 @@ bool claim_output_folder(const std::string& out_dir, const config::CaseConfig& c
                         "run leaves it as it is (no resolved case written)", out_dir, other);
     return false;
   }
-  int removed = 0;
-  for (const auto& e : fs::directory_iterator(out_dir)) {
-    const std::string ext = e.path().extension().string();
-    const bool ours = e.path().filename() == "snapshots" || e.path().filename() == "case.resolved.yaml" ||
-                      ext == ".csv" || ext == ".h5" || ext == ".xmf" || ext == ".xyz" || ext == ".log";
-    if (ours) removed += static_cast<int>(fs::remove_all(e.path()) > 0);
-  }
-  core::logger().warn("--overwrite: removed the run of case '{}' from {} ({} entries)", other, out_dir, removed);
+  const int removed = remove_run_files(out_dir);
+  core::logger().warn("--overwrite: removed the run of case '{}' from {} ({} files; files freeflight does not write "
+                      "were left)", other, out_dir, removed);
   return true;
 }
 
@@ -204,6 +243,7 @@ int run(const CliOptions& options) {
   bool write_resolved = true;
   on_root([&] {
     core::ensure_directory(out_dir);
+    core::lock_output_folder(out_dir);  // held to the end of the process
     write_resolved = claim_output_folder(out_dir, cfg, options);
     if (write_resolved) core::add_log_file((std::filesystem::path(out_dir) / "freeflight.log").string());
   });

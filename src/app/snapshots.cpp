@@ -42,6 +42,26 @@ std::vector<std::string> SnapshotSeries::remove_stale_temporaries() const {
   return removed;
 }
 
+bool is_snapshot_name(const std::string& name) {
+  const bool h5 = name.size() == 20 && name.ends_with(".h5"), xmf = name.size() == 21 && name.ends_with(".xmf");
+  return (h5 || xmf) && name.rfind("snapshot_", 0) == 0 &&
+         name.substr(9, 8).find_first_not_of("0123456789") == std::string::npos;
+}
+
+std::vector<std::string> SnapshotSeries::remove_earlier_run() const {
+  std::vector<std::string> removed;
+  if (parallel::world_rank() != 0) return removed;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(m_dir, ec)) {
+    if (!e.is_regular_file(ec) || !is_snapshot_name(e.path().filename().string())) continue;
+    if (fs::remove(e.path(), ec) && e.path().extension() == ".h5") removed.push_back(e.path().string());
+  }
+  fs::remove(fs::path(m_dir) / "index.csv", ec);
+  if (!removed.empty()) fs::remove(fs::path(m_out) / "snapshots.xmf", ec);
+  std::sort(removed.begin(), removed.end());
+  return removed;
+}
+
 std::string SnapshotSeries::path(std::int64_t step) const {
   if (parallel::world_rank() == 0) core::ensure_directory(m_dir);
   parallel::barrier();

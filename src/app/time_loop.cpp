@@ -236,6 +236,14 @@ void Loop::line(std::int64_t n, double t, double wall0) const {
 int Loop::run(const std::string& restart) {
   auto& log = core::logger();
   for (const auto& f : m_series.remove_stale_temporaries()) log.warn("removed {}, left half-written by an interrupted run", f);
+  if (restart.empty()) {
+    if (const auto old = m_series.remove_earlier_run(); !old.empty()) {
+      log.warn("removed {} snapshot(s) of an earlier run from {} ({} to {}): this run starts afresh and replaces its "
+               "series (give --restart to continue it instead)",
+               old.size(), m_series.out_dir(), std::filesystem::path(old.front()).filename().string(),
+               std::filesystem::path(old.back()).filename().string());
+    }
+  }
   const std::int64_t first = begin(restart);
   log.info("{}", m_kind.banner());
   if (first > 0) log.info("continuing from step {} to step {}", first, m_clock.steps);

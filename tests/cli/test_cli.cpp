@@ -1,10 +1,13 @@
 // The executable as a user meets it: exit codes (design.md) and what the messages say.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <vector>
@@ -244,6 +247,33 @@ TEST(Cli, AnotherCasesOutputFolderIsRefusedUnlessOverwrite) {
   EXPECT_NE(slurp(out / "timeseries.csv"), series);
 }
 
+// A run owns its output folder (issue 43 item 7): a second run into it, or a dry run that would rewrite its resolved
+// case, is refused with exit 2 naming the first run's pid and host; once the first is killed with SIGKILL the
+// kernel has dropped its lock and the folder is free.
+TEST(Cli, ARunOwnsItsOutputFolderUntilItEndsHoweverItEnds) {
+  const fs::path out = scratch("owned");
+  const std::string cavity = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/validation/cavity.yaml --output " + out.string();
+  const fs::path pid_file = out.parent_path() / "owned.pid";
+  ASSERT_EQ(std::system((std::string(FREEFLIGHT_BINARY) + " " + cavity + " -q > /dev/null 2>&1 & echo $! > " +
+                         pid_file.string()).c_str()),
+            0);
+  const std::string lock = (out / ".freeflight.lock").string();
+  for (int i = 0; i < 200 && slurp(lock).find("pid ") == std::string::npos; ++i) usleep(50000);
+  const std::string holder = slurp(lock);
+  const long pid = std::stol(slurp(pid_file));
+  ASSERT_NE(holder.find("pid " + std::to_string(pid) + " on host "), std::string::npos) << holder;
+  for (const char* how : {"", " --dry-run"}) {
+    const Result second = run(cavity + how);
+    EXPECT_EQ(second.code, 2) << how << "\n" << second.output;
+    EXPECT_TRUE(contains(second, "is in use by another freeflight run (pid " + std::to_string(pid) + " on host "))
+        << second.output;
+  }
+  ASSERT_EQ(kill(static_cast<pid_t>(pid), SIGKILL), 0);
+  for (int i = 0; i < 100 && kill(static_cast<pid_t>(pid), 0) == 0; ++i) usleep(50000);
+  const Result free_again = run(cavity + " --dry-run");
+  EXPECT_EQ(free_again.code, 0) << free_again.output;
+}
+
 TEST(Cli, SetOverridesReachTheResolvedCase) {
   const fs::path out = scratch("sweep");
   const Result r = run(kTethered + " --dry-run --output " + out.string() +
@@ -301,8 +331,44 @@ Csv read_csv(const fs::path& p) {
   }
   return c;
 }
+
 const std::string kCases = std::string(FREEFLIGHT_SOURCE_DIR) + "/cases/";
 }  // namespace
+
+// A fresh run (no --restart) into a folder of its case's earlier run removes that run's snapshots, which had stayed
+// beside the new ones where a script taking the newest by name took the stale one (issue 43 item 6); --overwrite
+// removes another case's run by name and leaves files freeflight does not write (it had removed every .csv, .h5,
+// .xmf and .log: item 5). The fly without the fluid: seconds.
+TEST(Cli, AFreshRunReplacesItsEarlierSnapshotsAndOverwriteOnlyWhatARunWrote) {
+  const fs::path out = scratch("fresh_rerun");
+  const std::string fly = kTethered + " --set dynamics.aerodynamics=none --set output.snapshots.every_steps=5 "
+                                      "--set output.snapshots.keep=10 --output " + out.string();
+  ASSERT_EQ(run(fly + " -q --set time.steps=20").code, 0);
+  ASSERT_TRUE(fs::exists(out / "snapshots" / "snapshot_00000020.h5"));
+  const Result again = run(fly + " --set time.steps=10");
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_TRUE(contains(again, "removed 4 snapshot(s) of an earlier run")) << again.output;
+  for (const char* gone : {"snapshot_00000015.h5", "snapshot_00000015.xmf", "snapshot_00000020.h5"}) {
+    EXPECT_FALSE(fs::exists(out / "snapshots" / gone)) << gone;
+  }
+  EXPECT_TRUE(fs::exists(out / "snapshots" / "snapshot_00000010.h5"));
+  const std::string index = slurp(out / "snapshots" / "index.csv");
+  EXPECT_EQ(std::count(index.begin(), index.end(), '\n'), 4) << index;  // a comment, the header, steps 5 and 10
+
+  for (const fs::path& mine : {out / "my_results.csv", out / "archived_by_user.h5", out / "snapshots" / "archived.h5",
+                               out / "notes.log"}) {
+    std::ofstream(mine) << "the user's\n";
+  }
+  const Result other = run(fly + " --set case.name=other --overwrite --set time.steps=4");
+  ASSERT_EQ(other.code, 0) << other.output;
+  EXPECT_TRUE(contains(other, "files freeflight does not write were left")) << other.output;
+  for (const char* kept : {"my_results.csv", "archived_by_user.h5", "snapshots/archived.h5", "notes.log"}) {
+    EXPECT_EQ(slurp(out / kept), "the user's\n") << kept;
+  }
+  EXPECT_FALSE(fs::exists(out / "snapshots" / "snapshot_00000010.h5"));
+  EXPECT_NE(slurp(out / "case.resolved.yaml").find("name: other"), std::string::npos);
+  EXPECT_EQ(read_csv(out / "timeseries.csv").rows.size(), 5u);  // steps 0-4 of the new run
+}
 
 TEST(Cli, TorqueFreeCaseRunsWithEveryKnobSettable) {
   const fs::path out = scratch("torque_free");

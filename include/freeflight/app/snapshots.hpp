@@ -30,6 +30,10 @@ class SnapshotSeries {
   /// named *.tmp or *.tmp.PID: a snapshot, XDMF or CSV being replaced when the run was killed); rank 0
   /// only, before the run writes anything. Returns their names.
   std::vector<std::string> remove_stale_temporaries() const;
+  /// Removes the snapshots an earlier run left in snapshots/ (snapshot_NNNNNNNN.h5 and .xmf, index.csv, and the
+  /// folder's snapshots.xmf): a fresh run (no --restart) overwrites that run's series, so its snapshots must not
+  /// stay where they would be taken for this run's. Rank 0 only; returns the snapshot files removed.
+  std::vector<std::string> remove_earlier_run() const;
 
  private:
   void adopt_orphans(std::vector<std::pair<std::int64_t, double>>& entries, std::int64_t step,
@@ -37,6 +41,9 @@ class SnapshotSeries {
   std::string m_dir, m_out;
   std::int64_t m_keep;
 };
+
+/// Whether a file name is one of a snapshot series' own: snapshot_NNNNNNNN.h5 or its .xmf.
+bool is_snapshot_name(const std::string& name);
 
 /// "NAME ni nj nk; ..." of the grid (whole blocks): what a restart must find unchanged.
 std::string block_list(const std::vector<grid::Block>& blocks);
