@@ -4,6 +4,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
+
+#include "freeflight/core/error.hpp"
 
 namespace freeflight::config {
 
@@ -11,8 +15,49 @@ bool held_as_lines(const BlockConfig& b) {
   return b.generator == "cartesian" && b.attached_to == "none" && !b.motion;
 }
 
+namespace {
+
+constexpr double kMaxSteps = 1e9;
+
+/// What makes a derived quantity unusable, naming the keys it comes from; empty when all are usable.
+std::vector<std::string> out_of_range(const CaseConfig& c, const Derived& d, double span_steps) {
+  std::vector<std::string> bad;
+  auto within = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  if (!(span_steps <= kMaxSteps)) {  // also NaN
+    bad.push_back(fmt::format("time.dt / time.steps_per_cycle: the run would take {:.3g} steps (at most {:.0e}: a "
+                              "larger time step or a shorter run)",
+                              span_steps, kMaxSteps));
+  }
+  if (!std::isfinite(d.dt_case) || !std::isfinite(d.end_time)) {
+    bad.push_back(fmt::format("time.dt: the time step {:.3g} and the run's end {:.3g} must be finite", d.dt_case,
+                              d.end_time));
+  }
+  if (d.reynolds != 0.0 && !within(d.reynolds, 1e-3, 1e8)) {
+    bad.push_back(fmt::format("fluid: the Reynolds number {:.3g} is outside [1e-3, 1e8] (fluid.kinematic_viscosity, "
+                              "the reference length and speed)",
+                              d.reynolds));
+  }
+  if (c.case_.type == "flier" && d.u_ref > 0.0) {
+    if (!within(d.mass_nd, 1e-9, 1e12)) {
+      bad.push_back(fmt::format("flier.mass: M / (rho c_m^3) = {:.3g} is outside [1e-9, 1e12]", d.mass_nd));
+    }
+    for (int i = 0; i < 3; ++i)
+      if (!within(d.inertia_nd[i], 1e-9, 1e12)) {
+        bad.push_back(fmt::format("flier.inertia[{}]: J / (rho c_m^5) = {:.3g} is outside [1e-9, 1e12]", i,
+                                  d.inertia_nd[i]));
+      }
+    if (!within(d.gravity_nd, 0.0, 1e12)) {
+      bad.push_back(fmt::format("flier.gravity: g c_m / u_ref^2 = {:.3g} is outside [0, 1e12]", d.gravity_nd));
+    }
+  }
+  return bad;
+}
+
+}  // namespace
+
 Derived derive(const CaseConfig& c) {
   Derived d;
+  double span_steps = 0.0;  // the run's length in steps before rounding (checked before it is rounded)
   const std::string& type = c.case_.type;
   if (type == "flier" && c.flier && c.flier->mean_chord && c.flier->wing_length && c.kinematics &&
       !c.kinematics->schedule.empty()) {
@@ -32,7 +77,9 @@ Derived derive(const CaseConfig& c) {
     d.dt_flow = d.dt_case / d.t_ref;
     const double end_cycle = c.phases.empty() ? 0.0 : static_cast<double>(c.phases.back().until_cycle);
     const double span = end_cycle * d.period - c.time.start;
-    d.steps = c.time.steps ? *c.time.steps : static_cast<std::int64_t>(std::llround(std::max(0.0, span) / d.dt_case));
+    span_steps = c.time.steps ? static_cast<double>(*c.time.steps) : std::max(0.0, span) / d.dt_case;
+    d.steps = span_steps <= kMaxSteps ? (c.time.steps ? *c.time.steps : static_cast<std::int64_t>(std::llround(span_steps)))
+                                      : 0;
     d.end_time = c.time.start + static_cast<double>(d.steps) * d.dt_case;
     d.cycles = d.end_time / d.period;
   } else if (c.time.mode == "unsteady" && c.time.dt) {
@@ -52,8 +99,10 @@ Derived derive(const CaseConfig& c) {
       d.mass_nd = s.density / rho * std::numbers::pi / 6.0;
       for (double& j : d.inertia_nd) j = d.mass_nd / 10.0;
     }
-    d.steps = c.time.steps ? *c.time.steps
-                           : static_cast<std::int64_t>(std::llround((c.time.end.value_or(c.time.start) - c.time.start) / d.dt_case));
+    span_steps = c.time.steps ? static_cast<double>(*c.time.steps)
+                              : (c.time.end.value_or(c.time.start) - c.time.start) / d.dt_case;
+    d.steps = span_steps <= kMaxSteps ? (c.time.steps ? *c.time.steps : static_cast<std::int64_t>(std::llround(span_steps)))
+                                      : 0;
     d.end_time = c.time.start + static_cast<double>(d.steps) * d.dt_case;
   }
   if (type == "flow" && c.fluid.reynolds) d.reynolds = *c.fluid.reynolds;
@@ -82,6 +131,12 @@ Derived derive(const CaseConfig& c) {
     } else {
       d.memory_bytes = with_ghosts * kDoublesPerPoint * sizeof(double);
     }
+  }
+  if (const auto bad = out_of_range(c, d, span_steps); !bad.empty()) {
+    std::string text = fmt::format("{} derived quantit{} of the case out of range:", bad.size(),
+                                   bad.size() == 1 ? "y" : "ies");
+    for (const auto& b : bad) text += "\n  " + b;
+    throw core::InputError(text);
   }
   return d;
 }

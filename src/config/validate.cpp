@@ -140,6 +140,14 @@ void check_flier(const CaseConfig& c, Diagnostics& d) {
       d.error("flier.inertia_tensor", "flier.inertia_tensor must be positive definite");
     }
   }
+  for (int i = 0; i < 3; ++i) {  // principal moments of a body: each at most the sum of the other two
+    const double others = f.inertia[(i + 1) % 3] + f.inertia[(i + 2) % 3];
+    if (f.inertia[i] > others * (1.0 + 1e-12)) {
+      d.error("flier.inertia", fmt::format("flier.inertia = [{}, {}, {}]: a body's principal moments satisfy the "
+                                           "triangle inequality, but moment {} ({}) exceeds the sum of the other two ({})",
+                                           f.inertia[0], f.inertia[1], f.inertia[2], i, f.inertia[i], others));
+    }
+  }
   if (f.wing_mass && !f.body_mass && !(2.0 * *f.wing_mass < f.mass)) {
     d.error("flier.wing_mass", fmt::format("2 flier.wing_mass = {} kg must be less than flier.mass = {} kg",
                                            2.0 * *f.wing_mass, f.mass));
@@ -346,6 +354,18 @@ void check_grid(CaseConfig& c, Diagnostics& d) {
     if (b.generator == "sphere" && !b.sphere) b.sphere.emplace();
     if (b.generator == "body" && !b.body) b.body.emplace();
     if (b.generator == "wing" && !b.wing) b.wing.emplace();
+    const auto [spacing, span] = b.sphere  ? std::pair{b.sphere->wall_spacing, b.sphere->outer_radius - b.sphere->radius}
+                                 : b.body  ? std::pair{b.body->wall_spacing, b.body->outer_distance}
+                                 : b.wing  ? std::pair{b.wing->wall_spacing, b.wing->outer_distance}
+                                           : std::pair{0.0, 0.0};
+    if (body_fitted && b.dims && (*b.dims)[2] >= 3 && span > 0 &&
+        spacing * static_cast<double>((*b.dims)[2] - 1) > span * (1.0 + 1e-12)) {
+      d.error(path + "." + b.generator + ".wall_spacing",
+              fmt::format("block '{}': wall_spacing = {} is larger than the uniform spacing {} (the outer distance {} "
+                          "over {} cells): the first cell cannot be that thick; give a smaller wall_spacing or fewer "
+                          "points in k",
+                          b.name, spacing, span / static_cast<double>((*b.dims)[2] - 1), span, (*b.dims)[2] - 1));
+    }
     if (b.sphere && !(b.sphere->outer_radius > b.sphere->radius)) {
       d.error(path + ".sphere.outer_radius", fmt::format("block '{}': outer_radius must exceed radius", b.name));
     }

@@ -292,7 +292,7 @@ struct BodyGenerator {
   void fields(V& v) {
     v("shape", shape, "", Rule::one_of({"maeda", "ellipsoid"}),
       "Body surface: Maeda's fruit-fly body (reference/drosophila.yaml) or an ellipsoid of the same length and girth.");
-    v("outer_distance", outer_distance, "L_ref", Rule::positive(), "Distance of the outer face from the surface.");
+    v("outer_distance", outer_distance, "L_ref", Rule::positive().at_most(1000.0), "Distance of the outer face from the surface.");
     v("wall_spacing", wall_spacing, "L_ref", Rule::positive(), "First wall-normal spacing.");
   }
 };
@@ -307,8 +307,8 @@ struct WingGenerator {
   template <class V>
   void fields(V& v) {
     v("side", side, "", Rule::one_of({"right", "left"}), "Which wing.");
-    v("thickness", thickness, "L_w", Rule::positive(), "Wing thickness, in wing lengths (rounded edges).");
-    v("outer_distance", outer_distance, "L_ref", Rule::positive(), "Distance of the outer face from the surface.");
+    v("thickness", thickness, "L_w", Rule::positive().at_most(1.0), "Wing thickness, in wing lengths (rounded edges).");
+    v("outer_distance", outer_distance, "L_ref", Rule::positive().at_most(1000.0), "Distance of the outer face from the surface.");
     v("wall_spacing", wall_spacing, "L_ref", Rule::positive(), "First wall-normal spacing.");
   }
 };
@@ -500,8 +500,8 @@ struct FourierSeries {
 
   template <class V>
   void fields(V& v) {
-    v("a", a, "rad", Rule::any().sizes(1, 64).must(), "Cosine coefficients a_0 .. a_N.");
-    v("b", b, "rad", Rule::any().sizes(1, 64).must(), "Sine coefficients b_0 .. b_N (b_0 must be 0).");
+    v("a", a, "rad", Rule::range(-10.0, 10.0).sizes(1, 64).must(), "Cosine coefficients a_0 .. a_N.");
+    v("b", b, "rad", Rule::range(-10.0, 10.0).sizes(1, 64).must(), "Sine coefficients b_0 .. b_N (b_0 must be 0).");
   }
 };
 
@@ -538,7 +538,7 @@ struct BermanWangKinematics {
     v("theta_phase", theta_phase, "deg", Rule::any(), "Elevation phase.");
     v("theta_0", theta_0, "deg", Rule::any(), "Elevation mean.");
     v("eta_m", eta_m, "deg", Rule::nonnegative(), "Feathering amplitude.");
-    v("eta_c", eta_c, "", Rule::positive(), "Feathering shape C_eta (0: sinusoid, large: square wave).");
+    v("eta_c", eta_c, "", Rule::positive().at_most(1000.0), "Feathering shape C_eta (0: sinusoid, large: square wave).");
     v("eta_phase", eta_phase, "deg", Rule::any(), "Feathering phase.");
     v("eta_0", eta_0, "deg", Rule::any(), "Feathering mean.");
   }
@@ -609,7 +609,7 @@ struct KinematicsConfig {
 
   template <class V>
   void fields(V& v) {
-    v("frequency", frequency, "Hz", Rule::positive().must(), "Wingbeat frequency f.");
+    v("frequency", frequency, "Hz", Rule::range(1e-3, 1e5).must(), "Wingbeat frequency f.");
     v("waveform", waveform, "", Rule::one_of({"fourier", "berman_wang"}), "Base waveform family.");
     v("fourier", fourier, "", Rule::any(), "Base waveforms of the `fourier` family.");
     v("berman_wang", berman_wang, "", Rule::any(), "Parameters of the `berman_wang` family.");

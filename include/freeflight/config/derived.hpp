@@ -67,7 +67,10 @@ bool held_as_lines(const BlockConfig& b);
 /// 90 753 of 262 908 points, 35%; the estimate takes 40%).
 inline constexpr double kAndersonNearShare = 0.4;
 
-/// Derives the quantities above from a case that passed validate().
+/// Derives the quantities above from a case that passed validate(). Throws core::InputError, naming the keys,
+/// when a derived quantity is not finite or outside what a run can take (issue 43 item 8): at most 1e9 steps
+/// and a finite end time; Re in [1e-3, 1e8]; the flier's non-dimensional mass, inertia and gravity in
+/// [1e-9, 1e12].
 Derived derive(const CaseConfig& config);
 
 /// Human-readable lines (with formulas and units) for the start of a run and --dry-run.

@@ -30,6 +30,8 @@ struct Rule {
   static Rule one_of(std::vector<std::string> words) { Rule r; r.choices = std::move(words); return r; }
   static Rule name() { Rule r; r.identifier = true; r.min_size = 1; return r; }
 
+  /// The same rule with an upper bound (inclusive).
+  Rule at_most(double v) const { Rule r = *this; r.hi = v; r.hi_open = false; return r; }
   /// The same rule, and the key must be given.
   Rule must() const { Rule r = *this; r.required = true; return r; }
   /// The same rule, for a list of `min`..`max` entries.

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "freeflight/config/derived.hpp"
 #include "freeflight/config/loader.hpp"
 
 using namespace freeflight;
@@ -139,6 +140,44 @@ TEST(ShippedCases, IntegersBeyond32BitsAreRefusedNotWrapped) {
         << e;
   }
   EXPECT_EQ(load_file(tethered, {"flow.max_subiterations=2147483647"}).flow->max_subiterations, 2147483647);
+}
+
+// Finite but absurd values are refused naming the key, where each had been accepted (issue 43 item 8): a Fourier
+// coefficient of 1e308 (NaN angles), a frequency of 1e308 or 1e-300, a viscosity of 1e-300 (Re 2e297), a mass of
+// 1e300, an inertia of 1e-300, principal moments that break the triangle inequality, a wing 1e9 wing lengths thick,
+// an outer distance of 1e300, a wall spacing larger than the uniform one (it had been used as 0.125), and a time
+// step of 1e308 (t = inf in the CSVs).
+TEST(ShippedCases, AbsurdFiniteValuesAreRefusedNamingTheKey) {
+  const struct {
+    const char* file;
+    std::vector<std::string> sets;
+    const char* message;
+  } cases[] = {
+      {"drosophila/tethered.yaml", {"kinematics.fourier.positional.a=[1e308, 1.0]"}, "positional.a[0] = 1e308: must be in [-10, 10]"},
+      {"drosophila/tethered.yaml", {"kinematics.frequency=1e308"}, "kinematics.frequency = 1e308: must be in [0.001, 100000]"},
+      {"drosophila/tethered.yaml", {"kinematics.frequency=1e-300"}, "kinematics.frequency = 1e-300: must be in"},
+      {"drosophila/tethered.yaml", {"fluid.kinematic_viscosity=1e-300"}, "Reynolds number 2.38e+297 is outside"},
+      {"drosophila/tethered.yaml", {"flier.mass=1e300"}, "flier.mass: M / (rho c_m^3) = inf is outside"},
+      {"drosophila/tethered.yaml", {"flier.inertia=[1e-300, 1e-13, 1e-13]"}, "flier.inertia[0]: J / (rho c_m^5)"},
+      {"drosophila/tethered.yaml", {"flier.inertia=[1, 1, 5]"}, "moment 2 (5) exceeds the sum of the other two (2)"},
+      {"drosophila/tethered.yaml", {"grid.blocks[2].wing.thickness=1e9"}, "wing.thickness = 1e9: must be in (0, 1]"},
+      {"drosophila/tethered.yaml", {"grid.blocks[1].body.outer_distance=1e300"}, "outer_distance = 1e300: must be in (0, 1000]"},
+      {"drosophila/tethered.yaml", {"grid.blocks[1].body.wall_spacing=5"}, "wall_spacing = 5 is larger than the uniform spacing 0.125"},
+      {"verification/rigid_body_torque_free.yaml", {"time.dt=1e308", "time.steps=10"}, "the run's end inf must be finite"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.sets.front());
+    const std::string e = [&] {
+      try {
+        const auto loaded = load_file(kCases / c.file, c.sets);
+        config::derive(loaded);
+      } catch (const std::exception& x) {
+        return std::string(x.what());
+      }
+      return std::string();
+    }();
+    EXPECT_NE(e.find(c.message), std::string::npos) << e;
+  }
 }
 
 TEST(ShippedCases, ScheduleMustCoverThePhases) {
