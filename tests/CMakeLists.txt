@@ -89,6 +89,7 @@ add_dependencies(snapshot_tests freeflight)
 # Published data at stated tolerances, through the executable (label `validation`).
 freeflight_unit_test(validation_tests
   SOURCES validation/test_cavity.cpp validation/test_moving.cpp validation/test_overset.cpp validation/test_settling.cpp
+          validation/test_stokes_wing.cpp
   LIBS freeflight::core
   LABELS validation)
 add_dependencies(validation_tests freeflight)

@@ -83,6 +83,7 @@ flow::FlowParams flow_params(const config::FlowConfig& fc, double reynolds) {
   p.far_tiles_every = static_cast<int>(fc.far_tiles_every);
   p.anderson_depth = static_cast<int>(fc.anderson_depth);
   p.wall_normal_lines = fc.wall_normal_lines;
+  p.viscous_volume_of_points = config::viscous_volume(fc) == config::ViscousVolume::kPointMean;
   switch (config::wall_pressure(fc)) {
     case config::WallPressure::kAcceleration: p.wall_pressure = flow::WallPressure::kAcceleration; break;
     case config::WallPressure::kZeroGradient: p.wall_pressure = flow::WallPressure::kZeroGradient; break;

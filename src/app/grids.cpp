@@ -11,6 +11,7 @@
 #include "freeflight/config/options.hpp"
 #include "freeflight/core/error.hpp"
 #include "freeflight/grid/generators.hpp"
+#include "freeflight/kinematics/geometry.hpp"
 #include "freeflight/grid/plot3d.hpp"
 
 namespace freeflight::app {
@@ -92,7 +93,9 @@ std::vector<grid::Block> build_grids(const config::CaseConfig& c, const config::
                                s.wall_spacing, s.outer_distance);
     } else if (gen == config::Generator::kWing) {
       const auto& s = *bc.wing;
-      b = grid::make_tube_grid(bc.name, dims_of(bc), g, grid::fly_wing_shape(unit, s.thickness), s.wall_spacing,
+      static const double tip = kinematics::MaedaPlanform().tip();
+      const double wing_unit = s.length ? *s.length / tip : unit;  // L_w in L_ref
+      b = grid::make_tube_grid(bc.name, dims_of(bc), g, grid::fly_wing_shape(wing_unit, s.thickness), s.wall_spacing,
                                s.outer_distance);
       if (config::wing_side(s) == config::WingSide::kLeft) mirror_y(b);
     } else if (gen == config::Generator::kPlot3d) {

@@ -34,6 +34,9 @@ WallPressure wall_pressure(const FlowConfig& f) {
   return pick<WallPressure>(f.wall_pressure,
                             std::array<std::string_view, 3>{"extrapolate", "acceleration", "zero_gradient"});
 }
+ViscousVolume viscous_volume(const FlowConfig& f) {
+  return pick<ViscousVolume>(f.viscous_volume, std::array<std::string_view, 2>{"face", "point_mean"});
+}
 MassCorrectionRule mass_correction_rule(const FlowConfig& f) {
   return pick<MassCorrectionRule>(f.mass_correction_rule, std::array<std::string_view, 2>{"residual", "receiver_flux"});
 }

@@ -369,10 +369,18 @@ void check_grid(CaseConfig& c, Diagnostics& d) {
     if (b.sphere && !(b.sphere->outer_radius > b.sphere->radius)) {
       d.error(path + ".sphere.outer_radius", fmt::format("block '{}': outer_radius must exceed radius", b.name));
     }
-    if ((b.generator == "body" || b.generator == "wing") && c.case_.type != "flier") {
-      d.error(path + ".generator", fmt::format("block '{}': the '{}' generator makes a fruit-fly {} and needs a "
-                                               "flier case (its size comes from the flier)",
-                                               b.name, b.generator, b.generator));
+    if (b.generator == "body" && c.case_.type != "flier") {
+      d.error(path + ".generator", fmt::format("block '{}': the 'body' generator makes a fruit-fly body and needs a "
+                                               "flier case (its size comes from the flier)", b.name));
+    }
+    if (b.generator == "wing" && c.case_.type != "flier" && !b.wing->length) {
+      d.error(path + ".wing.length", fmt::format("block '{}': a wing outside a flier case needs wing.length (the wing "
+                                                 "length in reference lengths; a flier case takes it from the flier)",
+                                                 b.name));
+    }
+    if (b.generator == "wing" && c.case_.type == "flier" && b.wing->length) {
+      d.error(path + ".wing.length", fmt::format("block '{}': a flier's wing takes its length from flier.wing_length "
+                                                 "and flier.mean_chord; remove wing.length", b.name));
     }
     if (c.case_.type != "flier" && b.attached_to != "none" && b.attached_to != "body") {
       d.error(path + ".attached_to", fmt::format("block '{}': a {} case has no wings to attach to", b.name, c.case_.type));

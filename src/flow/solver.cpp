@@ -132,11 +132,19 @@ void BlockSolver::update_viscous_radii() {
   const std::size_t N = m_block.size();
   m_visc_sum.assign(N, 0.0);
   for (int d = 0; d < 3; ++d) m_visc[d].assign(N, 0.0);
+  const std::ptrdiff_t stride[3] = {1, m_block.ext_i(), static_cast<std::ptrdiff_t>(m_block.ext_i()) * m_block.ext_j()};
   for (std::size_t p = 0; p < N; ++p) {
     if (m_vol[p] <= 0) continue;
     for (int d = 0; d < 3; ++d) {
       const Vec3 k(m_S[d][0][p], m_S[d][1][p], m_S[d][2][p]);
-      m_visc[d][p] = m_p.nu * k.squaredNorm() / m_vol[p];
+      // The point's radius, and at least the mean of its two faces' coefficients in d, which the residual
+      // uses (flow.viscous_volume: face can make a skewed wall cell's face coefficient several times the
+      // point's): the implicit operator stays as dominant as the residual's viscous part.
+      double r = m_p.nu * k.squaredNorm() / m_vol[p];
+      const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(p) - stride[d];
+      if (!m_face_g[d][d].empty() && q >= 0)
+        r = std::max(r, 0.5 * (m_face_g[d][d][static_cast<std::size_t>(q)] + m_face_g[d][d][p]));
+      m_visc[d][p] = r;
       m_visc_sum[p] += 2.0 * m_visc[d][p];
     }
   }
@@ -244,7 +252,11 @@ BlockSolver::BlockSolver(std::shared_ptr<grid::Block> block, const std::array<Fa
           if (!m_block.contains(i + sd[0], j + sd[1], k + sd[2])) continue;
           const std::size_t p0 = m_block.index(i, j, k), p1 = m_block.index(i + sd[0], j + sd[1], k + sd[2]);
           const Vec3 Sd(m_face_S[d][0][p0], m_face_S[d][1][p0], m_face_S[d][2][p0]);
-          const double vol = 0.5 * (m_vol[p0] + m_vol[p1]);
+          // The face's own cell: its area vector times the step between the two points (the mean of the
+          // points' volumes instead weights the wall's first face wrongly on a stretched grid: flow.viscous_volume).
+          const double vol = m_p.viscous_volume_of_points ? 0.5 * (m_vol[p0] + m_vol[p1])
+                                                          : Sd.dot(m_block.point(i + sd[0], j + sd[1], k + sd[2]) -
+                                                                   m_block.point(i, j, k));
           for (int e = 0; e < 3; ++e) {
             const Vec3 Se = 0.5 * Vec3(m_S[e][0][p0] + m_S[e][0][p1], m_S[e][1][p0] + m_S[e][1][p1], m_S[e][2][p0] + m_S[e][2][p1]);
             const bool on_axis = d == 1 && ((j == -1 && faces[2].type == BcType::kAxis) ||

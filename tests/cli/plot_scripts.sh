@@ -66,7 +66,9 @@ $py "$src/scripts/revolving_wing.py" "$tmp/rw" "$tmp/rw_qs" --out "$tmp/rwfig/" 
 [ -f "$tmp/rwfig/revolving_wing.png" ] && [ -f "$tmp/rw/cl.csv" ] || fail "revolving_wing: --out folder or --csv"
 if $py "$src/scripts/revolving_wing.py" "$tmp/rw_qs" "$tmp/rw_qs" 2>/dev/null; then fail "revolving_wing: a model run as the CFD"; fi
 # control_volume.py on the coarse sphere, converged: the momentum theorem on a box round it gives its drag
-# within 10% (measured +8.1%, the overset interface losing 0.030 of volume inside; docs/overset.md).
+# within 13% (measured +10.5%, the overset interface losing 0.030 of volume inside; docs/overset.md). It was
+# +8.1% until the viscous coefficients took the face's own cell (flow.viscous_volume: face, 25 Dec 2026): the
+# wall's drag fell from C_D 1.133 to 1.112, towards the standard curve's 1.087; the box's balance stayed at 0.482.
 "$bin" "$src/cases/validation/sphere_re100_coarse.yaml" --output "$tmp/sphere" --quiet >/dev/null
 cv=$($py "$src/scripts/control_volume.py" "$tmp"/sphere/snapshots/snapshot_*.h5 --box -2.5 -2.5 -2.5 2.5 2.5 2.5)
 $py - "$cv" "$tmp/sphere/forces.csv" <<'PY' || fail "control_volume: $cv"
@@ -74,7 +76,7 @@ import re, sys
 line, forces = sys.argv[1], open(sys.argv[2]).read().strip().splitlines()
 flux = float(re.search(r'volume_flux_out=(\S+)', line).group(1)); fx = float(re.search(r' Fx=(\S+)', line).group(1))
 wall = float(forces[-1].split(',')[3])
-sys.exit(0 if abs(fx - wall) < 0.1 * wall and abs(flux) < 0.05 else 1)
+sys.exit(0 if abs(fx - wall) < 0.13 * wall and abs(flux) < 0.05 else 1)
 PY
 # ... and plot_validation.py finds its separation angle within 3 deg of Johnson & Patel's 127 (measured 126.9).
 sep=$($py "$src/scripts/plot_validation.py" sphere "$tmp/sphere" | grep "separation angle" || true)

@@ -491,6 +491,20 @@ TEST(Cli, KinematicsExportCoversTheSchedule) {
   EXPECT_TRUE(contains(bad, "needs a flier case")) << bad.output;
 }
 
+TEST(Cli, AWingOutsideAFlierCaseNeedsItsLengthAndAFlierRefusesOne) {
+  const std::string wing = "--set 'grid.blocks[1].wing={side: right, thickness: 0.02, outer_distance: 1.0, wall_spacing: 0.005}'";
+  const Result flow = run(kCases + "validation/stokes_wing.yaml --dry-run " + wing + " --output " + scratch("wing_len").string());
+  EXPECT_EQ(flow.code, 2) << flow.output;
+  EXPECT_TRUE(contains(flow, "block 'wing': a wing outside a flier case needs wing.length")) << flow.output;
+  const Result flier = run(kCases + "drosophila/tethered.yaml --dry-run --set 'grid.blocks[2].wing.length=3.0' --output " +
+                           scratch("wing_len_flier").string());
+  EXPECT_EQ(flier.code, 2) << flier.output;
+  EXPECT_TRUE(contains(flier, "remove wing.length")) << flier.output;
+  const Result ok = run(kCases + "validation/stokes_wing.yaml --dry-run --output " + scratch("wing_len_ok").string());
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_TRUE(contains(ok, "grid block 'wing' 33x35x13")) << ok.output;
+}
+
 TEST(Cli, GridCommandWritesTheFourBlocksOfThePaper) {
   const fs::path out = scratch("grid");
   const Result r = run("grid " + kCases + "drosophila/tethered.yaml --output " + out.string());
@@ -810,20 +824,21 @@ TEST(Cli, TheCfdTrimStartsAtTheModelsTrimAndContinuesAnInterruptedTrimExactly) {
   EXPECT_EQ(rows_of(whole / "trim_cfd.csv"), rows_of(split / "trim_cfd.csv"));
   EXPECT_EQ(fs::last_write_time(split / "cfd_eval_02" / "timeseries.csv"), stamp);
   // An amplitude beyond kinematics.trim.max_amplitude_deg stops the trim (exit 3) saying what asked for it:
-  // the start (the model's trim, 115.6 deg at 8 steps a cycle), or on this grid the step after evaluation 2
-  // (476 deg from the shipped trim row, 505 from Table 3's: Broyden on the coarse grid's forces is lost by then).
+  // the start (the model's trim, 115.6 deg at 8 steps a cycle), or a later step. With the model's lift tripled
+  // its trim starts at 71.3 deg, where the coarse grid lifts 0.41 W, and Broyden climbs (92.6, 109.5, then
+  // 134.6 deg asked after evaluation 2): a limit of 120 deg stops it there.
   const Result start = run("trim " + coarse + " --set kinematics.trim.max_amplitude_deg=110 --output " +
                            scratch("trim_cfd_start").string());
   EXPECT_EQ(start.code, 3) << start.output;
   EXPECT_TRUE(contains(start, "the quasi-steady trim asks for an amplitude of 115.")) << start.output;
-  const Result wide = run("trim " + coarse + " --set kinematics.trim.cfd_max_iterations=3 --output " +
-                          scratch("trim_cfd_wide").string());
+  const Result wide = run("trim " + coarse + " --set kinematics.trim.cfd_max_iterations=3 --set dynamics.quasi_steady.lift_factor=3"
+                          " --set kinematics.trim.max_amplitude_deg=120 --output " + scratch("trim_cfd_wide").string());
   EXPECT_EQ(wide.code, 3) << wide.output;
   const std::string asks = "the step after evaluation 2 asks for an amplitude of ";
   const std::size_t at = wide.output.find(asks);
   ASSERT_NE(at, std::string::npos) << wide.output;
-  EXPECT_GT(std::stod(wide.output.substr(at + asks.size())), 180.0) << wide.output;
-  EXPECT_TRUE(contains(wide, "beyond kinematics.trim.max_amplitude_deg = 180")) << wide.output;
+  EXPECT_GT(std::stod(wide.output.substr(at + asks.size())), 120.0) << wide.output;
+  EXPECT_TRUE(contains(wide, "beyond kinematics.trim.max_amplitude_deg = 120")) << wide.output;
   // Another trim's table in the folder is refused, naming it.
   const Result other = run("trim " + coarse + " --set dynamics.initial.pitch_deg=45 --output " + split.string());
   EXPECT_EQ(other.code, 2) << other.output;

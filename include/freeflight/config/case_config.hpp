@@ -90,6 +90,7 @@ struct FlowConfig {
   double upwind_dissipation = 1.0;
   std::string limiter = "none";
   std::string wall_pressure = "extrapolate";
+  std::string viscous_volume = "face";
   bool mass_correction = true;
   std::string mass_correction_rule = "residual";
   double lusgs_relaxation = 1.0;
@@ -131,6 +132,12 @@ struct FlowConfig {
       "wall (d2p/ds2 = 0; the gradient then follows the interior momentum balance, viscous and acceleration "
       "terms included), `acceleration` = dp/dn = -a_wall . n (the paper), `zero_gradient` = dp/dn = 0. "
       "docs/method.md: extrapolate makes steady results independent of beta.");
+    v("viscous_volume", viscous_volume, "", Rule::one_of({"face", "point_mean"}),
+      "The volume in the viscous coefficients nu S_d.S_e / V of a face between two points: `face` = S_d . (x_1 - "
+      "x_0), the face's own cell (exact for a parallelepiped); `point_mean` = the mean of the two points' volumes "
+      "(before 25 Dec 2026). On the wing grid's wall-normal stretching (a ratio of 1.46) `point_mean` made the "
+      "wall shear of Stokes' first problem 25% too large, `face` 5% (docs/results.md, \"Stokes' first problem on "
+      "the wing\"); on a uniform grid the two are the same.");
     v("mass_correction", mass_correction, "", Rule::any(),
       "Overset blocks with no far-field or outlet face (an O-grid round a wall) shed the mass excess that "
       "the interpolated receivers bring by a uniform normal velocity taken off the receivers of their overset "
@@ -303,6 +310,7 @@ struct WingGenerator {
   double thickness = 0.02;
   double outer_distance = 1.0;
   double wall_spacing = 0.005;
+  std::optional<double> length;
 
   template <class V>
   void fields(V& v) {
@@ -310,6 +318,10 @@ struct WingGenerator {
     v("thickness", thickness, "L_w", Rule::positive().at_most(1.0), "Wing thickness, in wing lengths (rounded edges).");
     v("outer_distance", outer_distance, "L_ref", Rule::positive().at_most(1000.0), "Distance of the outer face from the surface.");
     v("wall_spacing", wall_spacing, "L_ref", Rule::positive(), "First wall-normal spacing.");
+    v("length", length, "L_ref", Rule::positive().at_most(1000.0),
+      "Flow cases only (a wing held fixed in a stream, e.g. cases/validation/stokes_wing.yaml): the wing length R, "
+      "root to tip, in reference lengths; the wing lies in its own frame (x chordwise, leading edge +, y root to "
+      "tip, z normal), the hinge at the origin. Flier cases take R from flier.wing_length / flier.mean_chord.");
   }
 };
 

@@ -57,6 +57,9 @@ struct FlowParams {
   double residual_drop = 1e-3;
   double divergence_tolerance = 1e-4;
   WallPressure wall_pressure = WallPressure::kExtrapolate;
+  /// The viscous coefficients nu S_d.S_e / V of a face with V the mean of its two points' volumes (the
+  /// scheme before 25 Dec 2026) instead of the face's own cell S_d . (x_1 - x_0) (flow.viscous_volume).
+  bool viscous_volume_of_points = false;
   /// The factor on the spectral radii of the LU-SGS splitting A+- = (A +- omega rho I) / 2 and its
   /// diagonal (1: the classical scheme, which is diagonally dominant).
   double lusgs_relaxation = 1.0;
