@@ -78,7 +78,7 @@ def windows(kin, kind, s_end):
         return [(f"half-stroke {i + 1}", i / 2 + 0.15, i / 2 + 0.35) for i in range(n)]
     s, rate = k["t_over_T"], k["positional_rate_deg_s"]
     cuts = [0.0] + list(s[1:][np.sign(rate[1:]) != np.sign(rate[:-1])]) + [s[-1]]
-    w = [(("down" if rate[np.searchsorted(s, 0.5 * (a + b))] < 0 else "up") + f"stroke {int(a) + 1}", a, b)
+    w = [(("down" if rate[np.searchsorted(s, 0.5 * (a + b))] < 0 else "up") + f"stroke {int(0.5 * (a + b)) + 1}", a, b)
          for a, b in zip(cuts[:-1], cuts[1:]) if b - a > 0.05 and b <= s_end + 1e-9]
     w += [(f"cycle {c + 1}", float(c), float(c + 1)) for c in range(int(math.floor(s_end + 1e-9)))]
     return w
