@@ -498,8 +498,8 @@ TEST(Snapshots, TheBackgroundFollowsAFreeFlierAcrossSeveralCellsAndRestartsBitwi
   // a cell from its home the background moves by one cell along x, logged; the CM then lies within a
   // cell of its home again; the background's coordinates carry the offset; a restart from a snapshot
   // taken after a shift continues bit for bit; 2 ranks give the 1-rank result exactly; and while the fly
-  // is in the uniform core the forces are those of the same run without remeshing (the flow near the
-  // fly is moved by whole cells, exactly; only the stretched far field is interpolated).
+  // is in the uniform core the forces are close to those of the same run without remeshing (the flow near
+  // the fly is moved by whole cells, exactly; the stretched far field is interpolated: below).
   const std::string c = case_file("drosophila/tethered.yaml") +
                         " --set time.steps_per_cycle=8 --set flow.max_subiterations=5 --set 'grid.blocks[0].dims=[25,30,21]'"
                         " --set 'grid.blocks[1].dims=[17,17,7]' --set 'grid.blocks[2].dims=[17,19,9]'"
@@ -550,13 +550,21 @@ TEST(Snapshots, TheBackgroundFollowsAFreeFlierAcrossSeveralCellsAndRestartsBitwi
   std::array<double, 4> largest{0, 0, 0, 0};
   for (const auto& r : b)
     for (int m = 3; m < 6; ++m) largest[static_cast<std::size_t>(r[2])] = std::max(largest[static_cast<std::size_t>(r[2])], std::abs(r[m]));
+  double worst = 0.0;
   for (std::size_t n = 0; n < a.size(); ++n) {
-    // From step 11 the fly without remeshing nears the end of the uniform core (measured: the body 1.6% apart
-    // there, within 1% before; with the CM at the body reference point, as before 25 Dec 2026, from step 12).
+    // Not bit for bit: the stretched far field is interpolated at each shift and the fly then sits among other
+    // far-field cells, which the pressure feels everywhere (measured 0.379% at most over steps 1-10, of each
+    // block's largest force; limit 0.8%). From step 11 the fly without remeshing nears the end of the uniform
+    // core (the body 1.6% apart there; with the CM at the body reference point, as before 25 Dec 2026, from step 12).
     if (a[n][0] > 10) continue;
-    for (int m = 3; m < 6; ++m)
-      EXPECT_NEAR(a[n][m], b[n][m], 0.01 * largest[static_cast<std::size_t>(a[n][2])]) << "step " << a[n][0] << " block " << a[n][2];
+    for (int m = 3; m < 6; ++m) {
+      const double scale = largest[static_cast<std::size_t>(a[n][2])];
+      worst = std::max(worst, std::abs(a[n][m] - b[n][m]) / scale);
+      EXPECT_NEAR(a[n][m], b[n][m], 0.008 * scale) << "step " << a[n][0] << " block " << a[n][2];
+    }
   }
+  std::printf("remeshing against a fixed background, steps 1-10: forces apart by at most %.3f%% of each block's largest\n",
+              100 * worst);
 }
 
 TEST(Snapshots, CtrlCStopsLikeSigterm) {

@@ -56,3 +56,33 @@ TEST(Remesh, AStretchedLineCarriesALinearFieldAndKeepsItsEndValues) {
     }
   }
 }
+
+TEST(Remesh, ANonlinearFieldIsReadFromTheCellThatHoldsTheNewPlace) {
+  // A shift that picked the wrong cell or weight would carry a linear field wrongly only where it breaks
+  // linearity; a curved field shows it everywhere. Each new place inside the line must be read from the cell
+  // that holds it, with the weight of its place in that cell, and the value within linear interpolation's
+  // error h^2 max|f''| / 8 of the field there.
+  const double h = 0.5;
+  const std::vector<double> x = stretched_line(5, 8, h, 1.3);
+  auto field = [](double v) { return std::sin(1.3 * v) + v * v / 7.0; };
+  const double curvature = 1.3 * 1.3 + 2.0 / 7.0;  // a bound on |f''|
+  std::vector<double> f;
+  for (double xi : x) f.push_back(field(xi));
+  for (const double shift : {0.3 * h, -0.7 * h, 1.6 * h, -2.2 * h}) {
+    const auto s = line_shift(x, shift);
+    int inside = 0;
+    for (std::size_t m = 0; m < x.size(); ++m) {
+      const double target = x[m] + shift;
+      if (target <= x.front() || target >= x.back()) continue;
+      ++inside;
+      std::size_t i = 0;
+      while (x[i + 1] < target) ++i;
+      const double cell = x[i + 1] - x[i];
+      if (s.weight[m] == 0.0 && target == x[static_cast<std::size_t>(s.from[m])]) continue;  // on a node
+      EXPECT_EQ(s.from[m], static_cast<int>(i)) << "point " << m << " shift " << shift;
+      EXPECT_NEAR(s.weight[m], (target - x[i]) / cell, 1e-12) << "point " << m << " shift " << shift;
+      EXPECT_NEAR(apply(s, f, m), field(target), cell * cell * curvature / 8.0) << "point " << m << " shift " << shift;
+    }
+    EXPECT_GT(inside, 10) << shift;
+  }
+}
