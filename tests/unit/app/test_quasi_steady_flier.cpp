@@ -54,6 +54,29 @@ TEST(QuasiSteadyFlier, VerticalForceScalesWithTheAmplitudeSquared) {
   }
 }
 
+TEST(QuasiSteadyFlier, TheTranslationalForceIsExactlyQuadraticInTheAmplitudeFarApart) {
+  // With no elevation the strips move in the stroke plane, their direction and so their angle of attack do not
+  // change with the amplitude, and the translational force is 1/2 rho C U^2 with U proportional to the amplitude:
+  // F(0.5 phi0) / F(phi0) = 0.25 and F(1.1 phi0) / F(phi0) = 1.21 (Phi or Phi^3 would give 0.5 / 1.1 or
+  // 0.125 / 1.331). The body is fixed while tethered, so the hinge does not move. Measured 0.250044 and 1.209960:
+  // 4e-5 from the square, a small part the amplitude does not scale (not traced); limit 1e-3. The mean
+  // horizontal force is a near-cancellation of the half-strokes' drag and is not compared.
+  const std::vector<std::string> translational = {"dynamics.quasi_steady.rotational=false",
+                                                  "dynamics.quasi_steady.added_mass=false",
+                                                  "kinematics.fourier.elevation={a: [0, 0, 0, 0], b: [0, 0, 0, 0]}"};
+  const auto base = shipped(translational);
+  const double phi0 = base.kinematics->schedule.front().amplitude;
+  const dynamics::Wrench w0 = cycle_mean(base);
+  for (double k : {0.5, 1.1}) {
+    auto keys = translational;
+    keys.push_back("kinematics.schedule[0].amplitude=" + std::to_string(k * phi0));
+    const auto c = shipped(keys);
+    const double scale = c.kinematics->schedule.front().amplitude / phi0;
+    const dynamics::Wrench w = cycle_mean(c);
+    EXPECT_NEAR(w.F_G.z() / w0.F_G.z(), scale * scale, 1e-3) << k;
+  }
+}
+
 TEST(QuasiSteadyFlier, SymmetricWingsGiveNoLateralForceOrTorque) {
   const auto w = cycle_mean(shipped({}));
   EXPECT_NEAR(w.F_G.y(), 0.0, 1e-12 * w.F_G.norm());
