@@ -8,7 +8,7 @@
 # edges add 2-8%). What it checks: the wall shear that the wing's lift and drag carry, on the fly's grid.
 # Non-dimensional: c_m = 1, U = 1, Re = U c_m / nu = 155 (the revolving wing's).
 #
-#   freeflight cases/validation/stokes_wing.yaml                        # t = 0 to 0.2, ~3 min on 1 core
+#   freeflight cases/validation/stokes_wing.yaml                        # t = 0 to 0.2, ~2 min on 1 core
 #   then the viscous force is Fy - Fpy of forces.csv (block 1)
 #
 # docs/results.md ("Stokes' first problem on the wing") gives the measured numbers: 7.7% above the exact
@@ -29,7 +29,7 @@ time:
 
 flow:
   initial_velocity: [0.0, 1.0, 0.0]   # the stream everywhere at t = 0+; the wall holds u = 0
-  max_subiterations: 150
+  max_subiterations: 60               # 150 gives the same viscous force to 4 digits at t = 0.02 and 0.05 (3x the time)
   residual_drop: 1.0e-5
   divergence_tolerance: 1.0e-4
   lusgs_relaxation: 0.7

@@ -3,7 +3,7 @@
 // exact viscous force is a 2-D diffusion problem per span station (the axial velocity of a cylinder obeys the
 // heat equation in its section), solved for this section by scripts/stokes_wing_reference.py: F = 1.9230 and
 // 1.2313 rho U^2 c_m^2 at t = 0.02 and 0.05 (strip theory; the root and tip caps left out). Measured on the
-// shipped grid: +9.8% and +7.7% with flow.viscous_volume = face (+27% and +25% with the earlier point_mean,
+// shipped grid: +9.9% and +7.7% with flow.viscous_volume = face (+27% and +25% with the earlier point_mean,
 // which the limit of 15% fails); a coarse wall-normal resolution, not a tolerance of the method: 25 points
 // in k halve it (docs/results.md, "Stokes' first problem on the wing"). 25 steps to t = 0.05 for CI.
 #include <gtest/gtest.h>
