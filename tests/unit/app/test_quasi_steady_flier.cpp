@@ -10,6 +10,8 @@
 #include "freeflight/app/quasi_steady.hpp"
 #include "freeflight/app/setup.hpp"
 #include "freeflight/config/loader.hpp"
+#include "freeflight/kinematics/geometry.hpp"
+#include "freeflight/kinematics/pose.hpp"
 
 using namespace freeflight;
 using core::Vec3;
@@ -88,12 +90,38 @@ TEST(QuasiSteadyFlier, TheCycleMeanLiftIsAboutTheWeight) {
   // Translational force alone, in the horizontal stroke plane of the shipped case at the paper's Table 3 row (the
   // shipped row is the CFD trim's, whose larger amplitude carries about 1.5 W on this model). The paper chose its
   // kinematics for hover; a separate estimate (1/2 rho C_L U^2 over the planform's strips with U = r
-  // dphi/dt of the scaled positional angle, alpha = 90 deg - |feathering|, the elevation left out) gives
-  // 0.96 W. The model (0.89 W measured) must carry the weight within 20%.
+  // dphi/dt of the scaled positional angle, alpha = 90 deg - |feathering|, the elevation left out), computed
+  // below, gives 0.9564 W. The model (1.0902 W measured, the body fixed while tethered) must carry the weight
+  // within 20%, and lie within 20% of the estimate (14% above it: the elevation's share of the strips' speed and
+  // the angle of attack's change with the velocity's direction, which the estimate leaves out).
   const auto c = shipped({"dynamics.quasi_steady.rotational=false", "dynamics.quasi_steady.added_mass=false",
                           "kinematics.schedule[0]={cycles: [1, 5], amplitude: 132.5, mean_positional: 8.0, aspa: 50.0}"});
   const double weight = c.flier->mass * c.flier->gravity;
   const double fz = cycle_mean(c).F_G.z();
   // The paper's kinematics were chosen for hover; the Robofly coefficients carry it within 20%.
   EXPECT_NEAR(fz / weight, 1.0, 0.2);
+  // The separate estimate, by blade elements here: the planform's chords at 200 span stations, the scheduled
+  // positional rate and feathering of the second wingbeat (800 instants), Dickinson et al.'s C_L(alpha).
+  const config::Derived d = config::derive(c);
+  const kinematics::FlierPose pose = app::make_flier_pose(c, d);
+  const kinematics::PlanformSections sections(kinematics::MaedaPlanform{});
+  const double L = *c.flier->wing_length / kinematics::MaedaPlanform().tip(), rho = c.fluid.density;
+  constexpr int strips = 200, n = 800;
+  double moment = 0.0;  // sum of c r^2 dr over the span (m^4)
+  const double y0 = sections.y_min(), dy = (sections.y_max() - y0) / strips;
+  for (int k = 0; k < strips; ++k) {
+    const double y = y0 + (k + 0.5) * dy;
+    const auto e = sections.at(y);
+    if (e.hit) moment += (e.x_max - e.x_min) * L * (y * L) * (y * L) * dy * L;
+  }
+  double estimate = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const kinematics::WingAngles a = pose.kinematics().at(d.period * (1.0 + (i + 0.5) / n));
+    const double alpha = 90.0 - std::abs(a.feathering.value) * 180.0 / 3.14159265358979323846;
+    const double cl = 0.225 + 1.58 * std::sin((2.13 * alpha - 7.20) * 3.14159265358979323846 / 180.0);
+    estimate += 2.0 * 0.5 * rho * cl * a.positional.d1 * a.positional.d1 * moment / n;  // both wings
+  }
+  std::printf("quasi-steady translational lift at Table 3's row: %.4f W (a blade-element estimate without the elevation "
+              "%.4f W)\n", fz / weight, estimate / weight);
+  EXPECT_NEAR(fz / estimate, 1.0, 0.2);
 }
